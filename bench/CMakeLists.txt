@@ -1,0 +1,5 @@
+# Google Benchmark binaries. CI runs each for a few iterations (tools/test.sh); full runs are in PROFILING.md.
+find_package(benchmark REQUIRED)
+
+add_executable(sph_bench_neighbors neighbor_bench.cpp fluid_block.h)
+target_link_libraries(sph_bench_neighbors PRIVATE sph_solver benchmark::benchmark benchmark::benchmark_main)

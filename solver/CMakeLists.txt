@@ -1,0 +1,10 @@
+# sph_solver: the SPH library. No GL, no window, no global state.
+add_library(sph_solver STATIC
+  core/parallel.cpp
+  simd/wide.cpp
+  particles/particle_store.cpp
+  grid/counting_sort.cpp
+  grid/cell_grid.cpp
+)
+target_include_directories(sph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sph_solver PUBLIC sph_options TBB::tbb Threads::Threads)

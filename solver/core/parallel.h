@@ -1,0 +1,46 @@
+// TaskPool: the only door to oneTBB. Passes see fixed blocks (blockIndex, begin, end, worker) and never TBB.
+//
+// Determinism contract: the split of [0, count) into blocks depends only on count and blockSize, never on
+// the number of threads, and a block always runs whole on one thread. A pass that writes per-particle data,
+// or per-block partial results reduced afterwards in block order, therefore gives bit-identical results on
+// 1 or N threads. Each TaskPool owns its own tbb::task_arena, so two simulations with different thread
+// counts coexist in one process (no tbb::global_control, no global state).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "core/function_ref.h"
+
+namespace sph {
+
+/// fn(blockIndex, begin, end, worker): worker is in [0, TaskPool::threadCount()), stable within a block.
+using BlockFn = FunctionRef<void(uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t inWorker)>;
+
+/// A fixed-size group of worker threads (a oneTBB arena) that runs block-parallel loops.
+class TaskPool {
+ public:
+  /// inThreadCount <= 0 means one thread per hardware thread.
+  explicit TaskPool(int inThreadCount = 0);
+  ~TaskPool();
+  TaskPool(const TaskPool&) = delete;
+  TaskPool& operator=(const TaskPool&) = delete;
+
+  /// Number of threads that may run blocks at once (the arena's concurrency).
+  int threadCount() const { return m_threadCount; }
+
+  /// Number of blocks parallelFor uses for this count and block size.
+  static uint32_t blockCount(uint32_t inCount, uint32_t inBlockSize) {
+    return inCount == 0 ? 0 : (inCount + inBlockSize - 1) / inBlockSize;
+  }
+
+  /// Runs fn over [0, inCount) cut into blocks of inBlockSize (the last may be shorter); returns when all ran.
+  void parallelFor(uint32_t inCount, uint32_t inBlockSize, BlockFn inFn) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> m_impl;
+  int m_threadCount = 1;
+};
+
+}  // namespace sph

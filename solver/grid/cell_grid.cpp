@@ -1,0 +1,176 @@
+// CellGrid: key computation, sort, start table and the merged 27-cell runs (see cell_grid.h).
+#include "grid/cell_grid.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "core/assert.h"
+#include "core/parallel.h"
+
+namespace sph {
+namespace {
+
+constexpr uint32_t kBlock = 16384;
+constexpr double kCellMargin = 1e-5;
+
+}  // namespace
+
+void CellGrid::setRadius(float inRadius) {
+  m_radius = inRadius;
+  m_invCell = 1.0 / (static_cast<double>(inRadius) * (1.0 + kCellMargin));
+}
+
+void CellGrid::rebuild(const TaskPool& inPool, const float* inX, const float* inY, const float* inZ,
+                       uint32_t inCount) {
+  SPH_ASSERT(m_radius > 0.0f);
+  m_count = inCount;
+  // Table size: the next power of two >= 2n (at least 64). Occupied cells are at most n, usually n / 8 for
+  // a fluid at spacing h / 2, so the table stays sparse: a colliding key inside a row's 3-key window adds
+  // foreign candidates (measured at 1M: 231 candidates per particle at >= n, 212 at >= 4n).
+  const uint32_t maxBits =
+      std::max<uint32_t>(6, static_cast<uint32_t>(std::bit_width(std::max<uint32_t>(inCount, 1) - 1)) + 1);
+  fitKeyScheme(inPool, inX, inY, inZ, inCount, m_tableBitsOverride != 0 ? m_tableBitsOverride : maxBits);
+  m_tableBits = static_cast<uint32_t>(std::countr_zero(m_scheme.mask + 1u));
+  const uint32_t tableSize = m_scheme.mask + 1u;
+
+  // 1. Key per particle.
+  m_keys.resize(inCount);
+  uint32_t* keys = m_keys.data();
+  inPool.parallelFor(inCount, kBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    for (uint32_t i = inBegin; i < inEnd; ++i) keys[i] = m_scheme.key(cellOf(inX[i], inY[i], inZ[i]));
+  });
+
+  // 2. Counting sort by key.
+  countingSortByKey(inPool, m_keys, m_tableBits, m_perm, m_scratch);
+
+  // 3. Start table: each sorted particle i writes cellStart[k] = i for the keys k in (key[i-1], key[i]],
+  //    so every entry is written exactly once, in parallel, with no atomics.
+  m_cellStart.resize(std::size_t(tableSize) + 1);
+  uint32_t* start = m_cellStart.data();
+  keys = m_keys.data();
+  if (inCount == 0) {
+    std::fill(m_cellStart.begin(), m_cellStart.end(), 0u);
+    return;
+  }
+  inPool.parallelFor(inCount, kBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      const uint32_t first = i == 0 ? 0u : keys[i - 1] + 1u;
+      for (uint32_t k = first; k <= keys[i]; ++k) start[k] = i;
+    }
+  });
+  for (uint32_t k = keys[inCount - 1] + 1u; k <= tableSize; ++k) start[k] = inCount;
+}
+
+void CellGrid::fitKeyScheme(const TaskPool& inPool, const float* inX, const float* inY, const float* inZ,
+                            uint32_t inCount, uint32_t inMaxBits) {
+  m_scheme = KeyScheme{};
+  m_scheme.mask = (1u << inMaxBits) - 1u;
+  if (inCount == 0) return;
+  // Cell box of all particles: per-block min/max, reduced in block order (deterministic).
+  struct Box {
+    CellCoord lo, hi;
+  };
+  std::vector<Box> boxes(TaskPool::blockCount(inCount, kBlock));
+  inPool.parallelFor(inCount, kBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    Box b{cellOf(inX[inBegin], inY[inBegin], inZ[inBegin]), cellOf(inX[inBegin], inY[inBegin], inZ[inBegin])};
+    for (uint32_t i = inBegin + 1; i < inEnd; ++i) {
+      const CellCoord c = cellOf(inX[i], inY[i], inZ[i]);
+      b.lo = {std::min(b.lo.x, c.x), std::min(b.lo.y, c.y), std::min(b.lo.z, c.z)};
+      b.hi = {std::max(b.hi.x, c.x), std::max(b.hi.y, c.y), std::max(b.hi.z, c.z)};
+    }
+    boxes[inBlock] = b;
+  });
+  Box box = boxes[0];
+  for (const Box& b : boxes) {
+    box.lo = {std::min(box.lo.x, b.lo.x), std::min(box.lo.y, b.lo.y), std::min(box.lo.z, b.lo.z)};
+    box.hi = {std::max(box.hi.x, b.hi.x), std::max(box.hi.y, b.hi.y), std::max(box.hi.z, b.hi.z)};
+  }
+  // Extents in double: clamped coordinates span up to 2^63 cells. One spare cell on each side of x keeps
+  // the 3-key windows of adjacent rows apart; one spare row in y likewise.
+  const double ex = double(box.hi.x) - double(box.lo.x) + 3.0;
+  const double ey = double(box.hi.y) - double(box.lo.y) + 3.0;
+  const double ez = double(box.hi.z) - double(box.lo.z) + 3.0;
+  // Linear keys while one z-slab of the box fits in the table (rows then never alias inside a slab).
+  // The table then shrinks to the box when the box is smaller: fewer radix bits, a shorter start table.
+  if (ex * ey <= double(m_scheme.mask) + 1.0) {
+    const double volume = ex * ey * ez;
+    if (m_tableBitsOverride == 0 && volume < double(m_scheme.mask)) {
+      const uint32_t bits = std::max<uint32_t>(6, static_cast<uint32_t>(std::ceil(std::log2(volume))));
+      m_scheme.mask = (1u << std::min(bits, inMaxBits)) - 1u;
+    }
+    m_scheme.linear = true;
+    m_scheme.ox = box.lo.x - 1;
+    m_scheme.oy = box.lo.y - 1;
+    m_scheme.oz = box.lo.z - 1;
+    m_scheme.sx = static_cast<uint64_t>(ex);
+    m_scheme.sxy = static_cast<uint64_t>(ex) * static_cast<uint64_t>(ey);
+  }
+}
+
+NeighborRuns CellGrid::runsFor(const CellCoord& inC) const {
+  NeighborRuns out;
+  if (m_count == 0) return out;
+  if (m_mode == NeighborMode::SameCellOnly) {
+    out.runs[0] = keyRun(m_scheme.key(inC));
+    out.count = out.runs[0].end > out.runs[0].begin ? 1 : 0;
+    return out;
+  }
+  // Key intervals [a, b] of the 9 rows (y-1..y+1, z-1..z+1), each the 3 keys of x-1..x+1, split where the
+  // table wraps. Rows may collide, so the intervals may overlap: sort and merge them, or a particle would be
+  // visited twice.
+  struct Interval {
+    uint32_t a, b;
+  };
+  Interval iv[NeighborRuns::kMaxRuns];
+  int n = 0;
+  for (int64_t dz = -1; dz <= 1; ++dz) {
+    for (int64_t dy = -1; dy <= 1; ++dy) {
+      const uint32_t centre = m_scheme.key(CellCoord{inC.x, inC.y + dy, inC.z + dz});
+      const uint32_t lo = (centre - 1u) & m_scheme.mask;
+      const uint32_t hi = (centre + 1u) & m_scheme.mask;
+      if (m_scheme.mask < 2) {
+        iv[n++] = {0, m_scheme.mask};  // table of 1 or 2 keys: the whole table
+      } else if (lo <= hi) {
+        iv[n++] = {lo, hi};
+      } else {  // wraps past the end of the table
+        iv[n++] = {lo, m_scheme.mask};
+        iv[n++] = {0, hi};
+      }
+    }
+  }
+  // Insertion sort by start: n <= 18.
+  for (int i = 1; i < n; ++i) {
+    const Interval v = iv[i];
+    int j = i - 1;
+    while (j >= 0 && iv[j].a > v.a) {
+      iv[j + 1] = iv[j];
+      --j;
+    }
+    iv[j + 1] = v;
+  }
+  // Merge overlapping or touching intervals, then map each to its particle range.
+  Interval cur = iv[0];
+  auto emit = [&](const Interval& inV) {
+    const ParticleRun r{m_cellStart[inV.a], m_cellStart[inV.b + 1]};
+    if (r.end > r.begin) out.runs[out.count++] = r;
+  };
+  for (int i = 1; i < n; ++i) {
+    if (iv[i].a <= cur.b + 1u) {
+      cur.b = std::max(cur.b, iv[i].b);
+    } else {
+      emit(cur);
+      cur = iv[i];
+    }
+  }
+  emit(cur);
+  return out;
+}
+
+std::size_t CellGrid::bytes() const {
+  const auto cap = [](const std::vector<uint32_t>& v) { return v.capacity() * sizeof(uint32_t); };
+  return cap(m_keys) + cap(m_perm) + cap(m_cellStart) + cap(m_scratch.keysB) + cap(m_scratch.indexA) +
+         cap(m_scratch.indexB) + cap(m_scratch.counts);
+}
+
+}  // namespace sph

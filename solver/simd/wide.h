@@ -1,0 +1,133 @@
+// The SIMD batch types every pass is written against, and the ~15 operations the passes need.
+//
+//   Float1 / Mask1  width 1, plain float and bool: the scalar fallback and the tests' reference.
+//   FloatX / MaskX  xsimd::batch<float> for the instruction set the build chose (CMake SPH_SIMD);
+//                   absent in an SPH_SIMD=scalar build.
+//   FloatW / MaskW  the build's choice: FloatX when available, else Float1.
+//
+// A pass is a template over F (Float1 or FloatX), so the scalar path is the same code at width 1 and a
+// test can compare both widths in one binary. All intrinsics stay behind xsimd.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#if !defined(SPH_SIMD_SCALAR)
+#include <xsimd/xsimd.hpp>
+#endif
+
+namespace sph::simd {
+
+/// One-lane mask: the width-1 counterpart of xsimd::batch_bool.
+struct Mask1 {
+  bool v;
+  friend Mask1 operator&(Mask1 a, Mask1 b) { return {a.v && b.v}; }
+  friend Mask1 operator|(Mask1 a, Mask1 b) { return {a.v || b.v}; }
+  friend Mask1 operator!(Mask1 a) { return {!a.v}; }
+};
+
+/// One-lane float with the same operators as xsimd::batch<float>.
+struct Float1 {
+  float v;
+  Float1() = default;
+  Float1(float inV) : v(inV) {}  // NOLINT: implicit broadcast, as xsimd's batch(float)
+  friend Float1 operator+(Float1 a, Float1 b) { return {a.v + b.v}; }
+  friend Float1 operator-(Float1 a, Float1 b) { return {a.v - b.v}; }
+  friend Float1 operator*(Float1 a, Float1 b) { return {a.v * b.v}; }
+  friend Float1 operator/(Float1 a, Float1 b) { return {a.v / b.v}; }
+  friend Float1 operator-(Float1 a) { return {-a.v}; }
+  Float1& operator+=(Float1 b) { v += b.v; return *this; }
+  Float1& operator-=(Float1 b) { v -= b.v; return *this; }
+  friend Mask1 operator<(Float1 a, Float1 b) { return {a.v < b.v}; }
+  friend Mask1 operator<=(Float1 a, Float1 b) { return {a.v <= b.v}; }
+  friend Mask1 operator>(Float1 a, Float1 b) { return {a.v > b.v}; }
+  friend Mask1 operator>=(Float1 a, Float1 b) { return {a.v >= b.v}; }
+};
+
+/// Lane count and mask type of a batch type.
+template <class F>
+struct Traits;
+
+template <>
+struct Traits<Float1> {
+  static constexpr int kWidth = 1;
+  using Mask = Mask1;
+  static constexpr const char* kName = "scalar";
+};
+
+inline Float1 loadU(const float* inP, Float1) { return {*inP}; }
+inline void storeU(float* outP, Float1 inV) { *outP = inV.v; }
+inline Float1 select(Mask1 inM, Float1 inA, Float1 inB) { return inM.v ? inA : inB; }
+inline float reduceAdd(Float1 inV) { return inV.v; }
+inline float reduceMax(Float1 inV) { return inV.v; }
+inline float lane0(Float1 inV) { return inV.v; }
+inline Float1 sqrt(Float1 inV) { return {std::sqrt(inV.v)}; }
+inline Float1 max(Float1 inA, Float1 inB) { return {inA.v > inB.v ? inA.v : inB.v}; }
+inline Float1 min(Float1 inA, Float1 inB) { return {inA.v < inB.v ? inA.v : inB.v}; }
+inline bool any(Mask1 inM) { return inM.v; }
+inline int countTrue(Mask1 inM) { return inM.v ? 1 : 0; }
+/// Lanes [0, inCount) set: the tail mask of a run (inCount >= width means all lanes).
+inline Mask1 firstLanes(int inCount, Float1) { return {inCount > 0}; }
+
+#if !defined(SPH_SIMD_SCALAR)
+using FloatX = xsimd::batch<float>;
+using MaskX = FloatX::batch_bool_type;
+
+template <>
+struct Traits<FloatX> {
+  static constexpr int kWidth = static_cast<int>(FloatX::size);
+  using Mask = MaskX;
+  static constexpr const char* kName = xsimd::default_arch::name();
+};
+
+/// 0, 1, 2, ... per lane, for tail masks (read-only table, not state).
+alignas(64) inline constexpr float kLaneIndex[16] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+static_assert(Traits<FloatX>::kWidth <= 16, "kLaneIndex covers up to 16 lanes");
+
+inline FloatX loadU(const float* inP, FloatX) { return FloatX::load_unaligned(inP); }
+inline void storeU(float* outP, FloatX inV) { inV.store_unaligned(outP); }
+inline FloatX select(MaskX inM, FloatX inA, FloatX inB) { return xsimd::select(inM, inA, inB); }
+inline float reduceAdd(FloatX inV) { return xsimd::hadd(inV); }
+inline float reduceMax(FloatX inV) {
+  alignas(64) float lanes[Traits<FloatX>::kWidth];
+  inV.store_aligned(lanes);
+  float m = lanes[0];
+  for (int i = 1; i < Traits<FloatX>::kWidth; ++i) m = lanes[i] > m ? lanes[i] : m;
+  return m;
+}
+inline FloatX sqrt(FloatX inV) { return xsimd::sqrt(inV); }
+inline FloatX max(FloatX inA, FloatX inB) { return xsimd::max(inA, inB); }
+inline FloatX min(FloatX inA, FloatX inB) { return xsimd::min(inA, inB); }
+inline bool any(MaskX inM) { return xsimd::any(inM); }
+inline int countTrue(MaskX inM) { return static_cast<int>(xsimd::hadd(xsimd::select(inM, FloatX(1.0f), FloatX(0.0f)))); }
+inline MaskX firstLanes(int inCount, FloatX) {
+  return FloatX::load_aligned(kLaneIndex) < FloatX(static_cast<float>(inCount));
+}
+
+using FloatW = FloatX;
+#else
+using FloatW = Float1;
+#endif
+
+using MaskW = Traits<FloatW>::Mask;
+/// Lanes of the build's batch type.
+inline constexpr int kWidthW = Traits<FloatW>::kWidth;
+
+/// Loads W floats starting at inP (unaligned), as type F.
+template <class F>
+inline F load(const float* inP) {
+  return loadU(inP, F{});
+}
+
+/// Mask with lanes [0, inCount) set, as the mask type of F.
+template <class F>
+inline typename Traits<F>::Mask tailMask(int inCount) {
+  return firstLanes(inCount, F{});
+}
+
+/// The instruction set this binary was built for (e.g. "avx512bw", "avx2", "scalar").
+const char* isaName();
+/// Empty when this CPU can run the build's instruction set, else a message naming the CMake fix.
+const char* checkCpuSupport();
+
+}  // namespace sph::simd

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The whole test suite, as CI runs it (.ci/run calls exactly this):
+#   1. install missing Debian packages   2. Release build + every test (ctest)
+#   3. ASan + UBSan build + every test   4. benchmark smoke: every benchmark for a few iterations,
+#                                           table printed, JSON kept in build/bench-smoke/
+# Exits non-zero if any stage fails; each stage's closing summary is printed.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+jobs=$(nproc 2>/dev/null || echo 2)
+status=0
+stage() { echo; echo "=== $* ==="; }
+
+stage "setup" && tools/setup.sh || exit 1
+
+stage "release build + tests"
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null && cmake --build build -j"$jobs" || exit 1
+(cd build && ctest --output-on-failure -j"$jobs") || status=1
+
+stage "AddressSanitizer + UndefinedBehaviorSanitizer build + tests"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPH_SANITIZE=address,undefined \
+  -DSPH_BUILD_BENCH=OFF >/dev/null && cmake --build build-asan -j"$jobs" || exit 1
+(cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j"$jobs") || status=1
+
+stage "benchmark smoke (a few iterations each; Mesa/2-core figures, not the PROFILING.md protocol)"
+mkdir -p build/bench-smoke
+for b in build/bench/sph_bench_*; do
+  [ -x "$b" ] || continue
+  name=$(basename "$b")
+  "$b" --benchmark_min_time=0.01 --benchmark_out="build/bench-smoke/$name.json" --benchmark_out_format=json \
+    || status=1
+done
+echo "benchmark JSON: $(ls build/bench-smoke/*.json | tr '\n' ' ')"
+
+stage "summary"
+if [ $status -eq 0 ]; then echo "ALL STAGES PASSED"; else echo "SOME STAGE FAILED (see above)"; fi
+exit $status
