@@ -36,6 +36,11 @@ find_package(TBB REQUIRED)
 add_library(sph_options INTERFACE)
 # Contraction off: SIMD and scalar paths then round identically, and results do not depend on the ISA's FMA.
 target_compile_options(sph_options INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off)
+# GCC 12 flags _mm512_undefined_ps() inside its own AVX-512 headers (reached through xsimd's reductions)
+# as maybe-uninitialized: a known false positive that would drown real warnings.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(sph_options INTERFACE -Wno-maybe-uninitialized)
+endif()
 if(SPH_SIMD STREQUAL "auto")
   target_compile_options(sph_options INTERFACE -march=native)
 elseif(SPH_SIMD STREQUAL "avx512")

@@ -5,6 +5,16 @@ add_library(sph_solver STATIC
   particles/particle_store.cpp
   grid/counting_sort.cpp
   grid/cell_grid.cpp
+  colliders/collider.cpp
+  passes/sph_passes.cpp
+  effects/effect_registry.cpp
+  effects/viscosity_muller2003.cpp
+  effects/xsph.cpp
+  io/scene_loader.cpp
+  io/frame_writer.cpp
+  world.cpp
+  step.cpp
 )
 target_include_directories(sph_solver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sph_solver PUBLIC sph_options TBB::tbb Threads::Threads)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(sph_solver PUBLIC sph_options TBB::tbb Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,58 @@
+// Colliders as signed-distance primitives, and the wall term of the density (the boundary handling).
+//
+// Every collider becomes one or more solid primitives with a signed distance phi(x) (negative inside the
+// solid) and an outward normal n = grad phi: a plane is a half-space, a sphere a ball, an open box five
+// solid slabs (floor and four walls, no lid).
+//
+// Wall contribution (the continuous limit of Akinci et al. 2012's boundary particles, as in the density
+// maps of Koschier & Bender 2017, reviewed in Koschier et al. 2019, sec. 5): a wall at distance d fills
+// the fraction Phi(d) = integral over {z >= d} of W(|y|) dy of the kernel support. It adds rho0 Phi(d) to
+// the density (so fluid at a wall is not under-dense and sucked in), and its pressure force is the sum
+// over the wall's boundary particles in Akinci's eq. (10) with a mirrored pressure, which in the limit is
+//     a_i = - rho0 (p_i / rho_i^2) grad_x Phi(d(x_i)) = - rho0 (p_i / rho_i^2) Phi'(d) n,
+// pushing the particle away from the wall (Phi' < 0). Near corners the walls' fractions combine as
+// 1 - prod (1 - Phi_k) (see wallTerm in passes/sph_passes.cpp).
+#pragma once
+
+#include <vector>
+
+#include "kernels/sph_kernels.h"
+#include "sph/math.h"
+#include "sph/scene.h"
+
+namespace sph {
+
+/// One solid primitive with a signed distance.
+struct Primitive {
+  enum class Kind : uint8_t { HalfSpace, Ball, Box } kind;
+  Vec3 a;                 ///< half-space: point; ball: centre; box: centre
+  Vec3 b;                 ///< half-space: unit normal (out of the solid); box: half extents
+  float r = 0.0f;         ///< ball radius
+  float restitution = 0.0f;
+  float friction = 0.0f;
+
+  /// Signed distance (negative inside the solid) and outward unit normal at (x, y, z).
+  float distance(float inX, float inY, float inZ, Vec3& outN) const;
+};
+
+/// Phi(d) and Phi'(d) for 0 <= d <= h, tabulated once from the scene's kernel and particle spacing.
+class WallKernelTable {
+ public:
+  WallKernelTable() = default;
+  WallKernelTable(KernelType inKernel, float inH, float inSpacing);
+  /// Kernel fraction behind a wall at distance d (0.5 at d = 0, 0 at d >= h).
+  float phi(float inD) const { return lookup(m_phi, inD); }
+  /// dPhi/dd (<= 0).
+  float dphi(float inD) const { return lookup(m_dphi, inD); }
+
+ private:
+  static constexpr int kSamples = 256;
+  float lookup(const std::vector<float>& inT, float inD) const;
+  float m_h = 1.0f;
+  std::vector<float> m_phi, m_dphi;
+};
+
+/// Expands scene colliders into primitives.
+std::vector<Primitive> buildPrimitives(const std::vector<ColliderDesc>& inColliders);
+
+}  // namespace sph

@@ -1,0 +1,76 @@
+// XSPH velocity smoothing (Monaghan 1989, "On the problem of penetration in particle methods"; used as a
+// velocity filter as in Schechter & Bridson 2012): v_i <- v_i + c sum_j (m_j / rho_j) (v_j - v_i) W_ij.
+// It reads every neighbour's velocity while writing its own, so it writes into three scratch columns that
+// it registers on creation (a scene without xsph has no such columns) and copies them back.
+#include "effects/effect.h"
+#include "passes/neighbor_loop.h"
+
+namespace sph {
+namespace {
+
+class Xsph final : public Effect {
+ public:
+  Xsph(float inC, ParticleStore& ioStore) : m_c(inC), m_store(ioStore) {
+    m_out[0] = ioStore.addColumn("xsph_vx", ColumnKind::Float, Persistence::Scratch);
+    m_out[1] = ioStore.addColumn("xsph_vy", ColumnKind::Float, Persistence::Scratch);
+    m_out[2] = ioStore.addColumn("xsph_vz", ColumnKind::Float, Persistence::Scratch);
+  }
+  const char* type() const override { return "xsph"; }
+  EffectStage stage() const override { return EffectStage::Velocity; }
+
+  void apply(const EffectContext& inCtx) override {
+    if (inCtx.kernel == KernelType::CubicSpline) {
+      run<simd::FloatW>(inCtx, CubicSpline(inCtx.h));
+    } else {
+      run<simd::FloatW>(inCtx, WendlandC2(inCtx.h));
+    }
+  }
+
+ private:
+  template <class F, class K>
+  void run(const EffectContext& inCtx, const K& inKernel) {
+    const FluidView& v = inCtx.view;
+    float* ox = m_store.floats(m_out[0]);
+    float* oy = m_store.floats(m_out[1]);
+    float* oz = m_store.floats(m_out[2]);
+    const float h2 = inCtx.h * inCtx.h;
+    const float c = m_c;
+    inCtx.pool.parallelFor(v.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+      RunCache cache(inCtx.grid);
+      for (uint32_t i = inBegin; i < inEnd; ++i) {
+        const NeighborRuns& runs = cache.runsAt(v.x[i], v.y[i], v.z[i]);
+        const F vxi(v.vx[i]), vyi(v.vy[i]), vzi(v.vz[i]);
+        F sx(0.0f), sy(0.0f), sz(0.0f);
+        forEachNeighborChunk<F>(runs, v.x, v.y, v.z, v.x[i], v.y[i], v.z[i], h2,
+                                [&](uint32_t inJ, auto inMask, F, F, F, F inR2) {
+                                  const F vol = simd::load<F>(v.m + inJ) / simd::load<F>(v.rho + inJ);
+                                  const F k = simd::select(inMask, vol * inKernel.w(simd::sqrt(inR2)), F(0.0f));
+                                  sx += k * (simd::load<F>(v.vx + inJ) - vxi);
+                                  sy += k * (simd::load<F>(v.vy + inJ) - vyi);
+                                  sz += k * (simd::load<F>(v.vz + inJ) - vzi);
+                                });
+        ox[i] = v.vx[i] + c * simd::reduceAdd(sx);
+        oy[i] = v.vy[i] + c * simd::reduceAdd(sy);
+        oz[i] = v.vz[i] + c * simd::reduceAdd(sz);
+      }
+    });
+    inCtx.pool.parallelFor(v.n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+      for (uint32_t i = inBegin; i < inEnd; ++i) {
+        v.vx[i] = ox[i];
+        v.vy[i] = oy[i];
+        v.vz[i] = oz[i];
+      }
+    });
+  }
+  float m_c;
+  ParticleStore& m_store;
+  ColumnId m_out[3];
+};
+
+}  // namespace
+
+std::unique_ptr<Effect> makeXsph(const std::vector<float>& inValues, ParticleStore& ioStore) {
+  return std::make_unique<Xsph>(inValues.at(0), ioStore);
+}
+
+}  // namespace sph

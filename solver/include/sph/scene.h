@@ -1,0 +1,87 @@
+// SceneDesc: everything a simulation needs, as plain data. The JSON loader (io/scene_loader.h) fills it
+// strictly; code and tests can also build one directly. Units are SI. Every key is documented in
+// scenes/FORMAT.md.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "grid/neighbor_runs.h"
+#include "kernels/sph_kernels.h"
+#include "sph/math.h"
+
+namespace sph {
+
+/// Pressure solver.
+enum class SolverType : uint8_t { Wcsph };
+
+/// Fluid material and discretisation.
+struct FluidDesc {
+  float spacing = 0.02f;        ///< initial particle spacing s [m]; particle mass = rest_density * s^3
+  float restDensity = 1000.0f;  ///< rho0 [kg/m^3]
+  float supportFactor = 2.0f;   ///< kernel support radius h = support_factor * spacing
+  KernelType kernel = KernelType::CubicSpline;
+};
+
+/// Pressure solver parameters.
+struct SolverDesc {
+  SolverType type = SolverType::Wcsph;
+  float gamma = 7.0f;           ///< Tait exponent (Becker & Teschner 2007, eq. 7)
+  float speedOfSound = 0.0f;    ///< c_s [m/s]; 0 = automatic, 10 x the free-fall speed over the fluid height
+  float cfl = 0.4f;             ///< dt <= cfl * h / (c_s + v_max)
+  float maxTimeStep = 0.005f;   ///< requested step [s]; capped when stability needs less (reported)
+  float minTimeStep = 1e-6f;    ///< below this the step is held and DtBelowMinimum reported
+};
+
+/// A box of fluid particles on a lattice.
+struct BlockDesc {
+  Vec3 min, max;   ///< corners [m]; particles at min + (i + 1/2) s
+  Vec3 velocity;   ///< initial velocity [m/s]
+};
+
+/// Collider kinds.
+enum class ColliderType : uint8_t { Plane, Sphere, OpenBox };
+
+/// A static solid. Fields not used by its type are ignored.
+struct ColliderDesc {
+  ColliderType type = ColliderType::Plane;
+  Vec3 point;               ///< plane: a point on it
+  Vec3 normal{0, 0, 1};     ///< plane: normal pointing into the fluid side
+  Vec3 center;              ///< sphere
+  float radius = 0.1f;      ///< sphere
+  Vec3 min, max;            ///< open box: inner corners (the top face, z = max.z, is open)
+  float thickness = 0.05f;  ///< open box wall thickness
+  float restitution = 0.0f; ///< normal velocity kept on impact, 0..1
+  float friction = 0.1f;    ///< tangential velocity removed per unit normal impulse, 0..1
+};
+
+/// One named effect with its parameters (validated against the registry's table).
+struct EffectDesc {
+  std::string type;
+  std::vector<std::pair<std::string, float>> params;
+};
+
+/// What the headless runner writes.
+struct OutputDesc {
+  bool ply = true;     ///< particle file per frame
+  bool csv = true;     ///< statistics row per frame
+  int every = 1;       ///< write every n-th frame
+};
+
+/// A whole scene.
+struct SceneDesc {
+  std::string name = "scene";
+  float duration = 1.0f;     ///< simulated seconds
+  float frameRate = 30.0f;   ///< output frames per simulated second
+  Vec3 gravity{0, 0, -9.81f};
+  FluidDesc fluid;
+  SolverDesc solver;
+  NeighborMode neighborMode = NeighborMode::Exact;
+  std::vector<BlockDesc> blocks;
+  std::vector<ColliderDesc> colliders;
+  std::vector<EffectDesc> effects;
+  OutputDesc output;
+};
+
+}  // namespace sph

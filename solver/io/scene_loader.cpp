@@ -1,0 +1,347 @@
+// Strict scene loader: walks the JSON with a schema written as code, collecting every error.
+#include "io/scene_loader.h"
+
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "effects/effect.h"
+
+namespace sph {
+namespace {
+
+using Json = nlohmann::json;
+
+std::string typeName(const Json& inJ) {
+  if (inJ.is_null()) return "null";
+  if (inJ.is_boolean()) return "a boolean";
+  if (inJ.is_number()) return "the number " + inJ.dump();
+  if (inJ.is_string()) return "the string " + inJ.dump();
+  if (inJ.is_array()) return "an array of " + std::to_string(inJ.size());
+  return "an object";
+}
+
+std::string fmt(double inV) {
+  std::ostringstream s;
+  s << inV;
+  return s.str();
+}
+
+/// Collects errors against one file, with JSON-pointer paths.
+class Reader {
+ public:
+  explicit Reader(std::string inFile) : m_file(std::move(inFile)) {}
+  Errors errors;
+
+  void error(const std::string& inPath, const std::string& inMsg) {
+    errors.push_back(m_file + ": " + (inPath.empty() ? "/" : inPath) + ": " + inMsg);
+  }
+
+  /// Checks inJ is an object whose keys are all in inAllowed.
+  bool object(const Json& inJ, const std::string& inPath, std::initializer_list<const char*> inAllowed) {
+    if (!inJ.is_object()) {
+      error(inPath, "expected an object, found " + typeName(inJ));
+      return false;
+    }
+    for (const auto& [key, value] : inJ.items()) {
+      bool known = false;
+      for (const char* a : inAllowed) known = known || key == a;
+      if (!known) {
+        std::string names;
+        for (const char* a : inAllowed) names += std::string(names.empty() ? "" : ", ") + a;
+        error(inPath + "/" + key, "unknown key; valid keys here: " + names);
+      }
+    }
+    return true;
+  }
+
+  /// Reads a finite number in [lo, hi] if present (or errors if required and absent).
+  void number(const Json& inObj, const char* inKey, const std::string& inPath, float& ioOut, double inLo,
+              double inHi, bool inRequired = false, const char* inHint = nullptr) {
+    const std::string path = inPath + "/" + inKey;
+    if (!inObj.contains(inKey)) {
+      if (inRequired) error(path, std::string("missing required number") + (inHint ? std::string(" (") + inHint + ")" : ""));
+      return;
+    }
+    const Json& v = inObj[inKey];
+    if (!v.is_number()) {
+      error(path, "expected a number, found " + typeName(v));
+      return;
+    }
+    const double d = v.get<double>();
+    if (!std::isfinite(d) || d < inLo || d > inHi) {
+      error(path, "expected a number in [" + fmt(inLo) + ", " + fmt(inHi) + "], found " + fmt(d) +
+                      (inHint ? std::string(" (") + inHint + ")" : ""));
+      return;
+    }
+    ioOut = static_cast<float>(d);
+  }
+
+  void integer(const Json& inObj, const char* inKey, const std::string& inPath, int& ioOut, int inLo, int inHi) {
+    const std::string path = inPath + "/" + inKey;
+    if (!inObj.contains(inKey)) return;
+    const Json& v = inObj[inKey];
+    if (!v.is_number_integer() || v.get<int64_t>() < inLo || v.get<int64_t>() > inHi) {
+      error(path, "expected an integer in [" + std::to_string(inLo) + ", " + std::to_string(inHi) + "], found " +
+                      typeName(v));
+      return;
+    }
+    ioOut = static_cast<int>(v.get<int64_t>());
+  }
+
+  void boolean(const Json& inObj, const char* inKey, const std::string& inPath, bool& ioOut) {
+    if (!inObj.contains(inKey)) return;
+    const Json& v = inObj[inKey];
+    if (!v.is_boolean()) {
+      error(inPath + "/" + inKey, "expected true or false, found " + typeName(v));
+      return;
+    }
+    ioOut = v.get<bool>();
+  }
+
+  void string(const Json& inObj, const char* inKey, const std::string& inPath, std::string& ioOut) {
+    if (!inObj.contains(inKey)) return;
+    const Json& v = inObj[inKey];
+    if (!v.is_string()) {
+      error(inPath + "/" + inKey, "expected a string, found " + typeName(v));
+      return;
+    }
+    ioOut = v.get<std::string>();
+  }
+
+  void vec3(const Json& inObj, const char* inKey, const std::string& inPath, Vec3& ioOut, bool inRequired,
+            double inLimit = 1e6) {
+    const std::string path = inPath + "/" + inKey;
+    if (!inObj.contains(inKey)) {
+      if (inRequired) error(path, "missing required [x, y, z]");
+      return;
+    }
+    const Json& v = inObj[inKey];
+    if (!v.is_array() || v.size() != 3) {
+      error(path, "expected [x, y, z] (an array of 3 numbers), found " + typeName(v));
+      return;
+    }
+    float c[3];
+    for (int k = 0; k < 3; ++k) {
+      if (!v[k].is_number() || !std::isfinite(v[k].get<double>()) || std::abs(v[k].get<double>()) > inLimit) {
+        error(path + "/" + std::to_string(k),
+              "expected a finite number with |value| <= " + fmt(inLimit) + ", found " + typeName(v[k]));
+        return;
+      }
+      c[k] = static_cast<float>(v[k].get<double>());
+    }
+    ioOut = {c[0], c[1], c[2]};
+  }
+
+  /// Reads a string naming one of inNames; returns its index or -1.
+  int choice(const Json& inObj, const char* inKey, const std::string& inPath,
+             std::initializer_list<const char*> inNames, bool inRequired) {
+    const std::string path = inPath + "/" + inKey;
+    std::string names;
+    for (const char* n : inNames) names += std::string(names.empty() ? "" : ", ") + n;
+    if (!inObj.contains(inKey)) {
+      if (inRequired) error(path, "missing; one of: " + names);
+      return -1;
+    }
+    const Json& v = inObj[inKey];
+    int k = 0;
+    if (v.is_string())
+      for (const char* n : inNames) {
+        if (v.get<std::string>() == n) return k;
+        ++k;
+      }
+    error(path, "expected one of " + names + ", found " + typeName(v));
+    return -1;
+  }
+
+ private:
+  std::string m_file;
+};
+
+void readFluid(Reader& ioR, const Json& inJ, FluidDesc& ioF) {
+  const std::string p = "/fluid";
+  if (!ioR.object(inJ, p, {"spacing", "rest_density", "support_factor", "kernel"})) return;
+  ioR.number(inJ, "spacing", p, ioF.spacing, 1e-4, 1.0, true, "particle spacing in metres");
+  ioR.number(inJ, "rest_density", p, ioF.restDensity, 1.0, 1e5);
+  ioR.number(inJ, "support_factor", p, ioF.supportFactor, 1.5, 4.0, false, "h / spacing; 2 gives ~30 neighbours");
+  const int k = ioR.choice(inJ, "kernel", p, {"cubic_spline", "wendland_c2"}, false);
+  if (k >= 0) ioF.kernel = static_cast<KernelType>(k);
+}
+
+void readSolver(Reader& ioR, const Json& inJ, SolverDesc& ioS) {
+  const std::string p = "/solver";
+  if (!ioR.object(inJ, p, {"type", "gamma", "speed_of_sound", "cfl", "max_time_step", "min_time_step"})) return;
+  const int t = ioR.choice(inJ, "type", p, {"wcsph"}, false);
+  if (t >= 0) ioS.type = static_cast<SolverType>(t);
+  if (inJ.contains("gamma") && !(inJ["gamma"].is_number_integer()))
+    ioR.error(p + "/gamma", "expected an integer in [1, 7], found " + typeName(inJ["gamma"]));
+  else
+    ioR.number(inJ, "gamma", p, ioS.gamma, 1, 7);
+  ioR.number(inJ, "speed_of_sound", p, ioS.speedOfSound, 0.0, 1e4, false, "0 = automatic, 10 x the expected max speed");
+  ioR.number(inJ, "cfl", p, ioS.cfl, 1e-3, 1.0);
+  ioR.number(inJ, "max_time_step", p, ioS.maxTimeStep, 1e-7, 1.0);
+  ioR.number(inJ, "min_time_step", p, ioS.minTimeStep, 1e-9, 1.0);
+  if (ioS.minTimeStep > ioS.maxTimeStep)
+    ioR.error(p + "/min_time_step", "must not exceed max_time_step (" + fmt(ioS.maxTimeStep) + ")");
+}
+
+void readBlocks(Reader& ioR, const Json& inJ, float inSpacing, std::vector<BlockDesc>& outB) {
+  if (!inJ.is_array()) {
+    ioR.error("/blocks", "expected an array of blocks, found " + typeName(inJ));
+    return;
+  }
+  double total = 0;
+  for (std::size_t k = 0; k < inJ.size(); ++k) {
+    const std::string p = "/blocks/" + std::to_string(k);
+    BlockDesc b;
+    if (!ioR.object(inJ[k], p, {"min", "max", "velocity"})) continue;
+    ioR.vec3(inJ[k], "min", p, b.min, true);
+    ioR.vec3(inJ[k], "max", p, b.max, true);
+    ioR.vec3(inJ[k], "velocity", p, b.velocity, false, 1e3);
+    const Vec3 e = b.max - b.min;
+    if (e.x < inSpacing || e.y < inSpacing || e.z < inSpacing) {
+      ioR.error(p, "block is smaller than one particle spacing (" + fmt(inSpacing) +
+                       " m) along some axis; max must exceed min by at least the spacing");
+      continue;
+    }
+    total += double(e.x / inSpacing) * double(e.y / inSpacing) * double(e.z / inSpacing);
+    outB.push_back(b);
+  }
+  if (total > 5e7)
+    ioR.error("/blocks", "the blocks hold about " + fmt(total) + " particles (limit 5e7); raise /fluid/spacing");
+}
+
+void readColliders(Reader& ioR, const Json& inJ, float inSpacing, std::vector<ColliderDesc>& outC) {
+  if (!inJ.is_array()) {
+    ioR.error("/colliders", "expected an array of colliders, found " + typeName(inJ));
+    return;
+  }
+  for (std::size_t k = 0; k < inJ.size(); ++k) {
+    const std::string p = "/colliders/" + std::to_string(k);
+    const Json& j = inJ[k];
+    if (!j.is_object()) {
+      ioR.error(p, "expected an object, found " + typeName(j));
+      continue;
+    }
+    ColliderDesc c;
+    const int t = ioR.choice(j, "type", p, {"plane", "sphere", "open_box"}, true);
+    if (t < 0) continue;
+    c.type = static_cast<ColliderType>(t);
+    switch (c.type) {
+      case ColliderType::Plane:
+        ioR.object(j, p, {"type", "point", "normal", "restitution", "friction"});
+        ioR.vec3(j, "point", p, c.point, true);
+        ioR.vec3(j, "normal", p, c.normal, true);
+        if (length(c.normal) < 1e-6f) ioR.error(p + "/normal", "must not be the zero vector");
+        break;
+      case ColliderType::Sphere:
+        ioR.object(j, p, {"type", "center", "radius", "restitution", "friction"});
+        ioR.vec3(j, "center", p, c.center, true);
+        ioR.number(j, "radius", p, c.radius, 1e-4, 1e4, true);
+        break;
+      case ColliderType::OpenBox:
+        ioR.object(j, p, {"type", "min", "max", "thickness", "restitution", "friction"});
+        ioR.vec3(j, "min", p, c.min, true);
+        ioR.vec3(j, "max", p, c.max, true);
+        c.thickness = 2.0f * inSpacing;
+        ioR.number(j, "thickness", p, c.thickness, inSpacing, 1e3, false,
+                   "at least the particle spacing, so fast particles cannot cross a wall in one step");
+        if (!(c.max.x > c.min.x && c.max.y > c.min.y && c.max.z > c.min.z))
+          ioR.error(p, "max must exceed min on every axis");
+        break;
+    }
+    ioR.number(j, "restitution", p, c.restitution, 0.0, 1.0);
+    ioR.number(j, "friction", p, c.friction, 0.0, 1.0);
+    outC.push_back(c);
+  }
+}
+
+void readEffects(Reader& ioR, const Json& inJ, std::vector<EffectDesc>& outE) {
+  if (!inJ.is_array()) {
+    ioR.error("/effects", "expected an array of effects, found " + typeName(inJ));
+    return;
+  }
+  for (std::size_t k = 0; k < inJ.size(); ++k) {
+    const std::string p = "/effects/" + std::to_string(k);
+    const Json& j = inJ[k];
+    if (!j.is_object()) {
+      ioR.error(p, "expected an object with a \"type\", found " + typeName(j));
+      continue;
+    }
+    EffectDesc e;
+    if (!j.contains("type") || !j["type"].is_string()) {
+      std::string names;
+      for (const EffectInfo& info : effectRegistry()) names += std::string(names.empty() ? "" : ", ") + info.type;
+      ioR.error(p + "/type", "missing effect type; one of: " + names);
+      continue;
+    }
+    e.type = j["type"].get<std::string>();
+    for (const auto& [key, value] : j.items()) {
+      if (key == "type") continue;
+      if (!value.is_number()) {
+        ioR.error(p + "/" + key, "expected a number, found " + typeName(value));
+        continue;
+      }
+      e.params.emplace_back(key, static_cast<float>(value.get<double>()));
+    }
+    // Validate names and ranges against the registry now, so `teapour check` reports them.
+    ParticleStore scratch;
+    auto made = createEffect(e, scratch, "");
+    if (!made)
+      for (const std::string& msg : made.errors()) ioR.error(p + msg.substr(0, msg.find(':')), msg.substr(msg.find(':') + 2));
+    outE.push_back(e);
+  }
+}
+
+}  // namespace
+
+Result<SceneDesc> parseScene(const std::string& inText, const std::string& inFileName) {
+  Reader r(inFileName);
+  Json root;
+  try {
+    root = Json::parse(inText);
+  } catch (const Json::parse_error& e) {
+    return Errors{inFileName + ": not valid JSON: " + e.what() + " (check commas, quotes and brackets there)"};
+  }
+  SceneDesc s;
+  if (!r.object(root, "", {"name", "duration", "frame_rate", "gravity", "fluid", "solver", "neighbor_mode", "blocks",
+                            "colliders", "effects", "output"}))
+    return r.errors;
+  r.string(root, "name", "", s.name);
+  r.number(root, "duration", "", s.duration, 1e-6, 1e5, true, "simulated seconds");
+  r.number(root, "frame_rate", "", s.frameRate, 1e-3, 1e4);
+  r.vec3(root, "gravity", "", s.gravity, false, 1e4);
+  if (root.contains("fluid")) readFluid(r, root["fluid"], s.fluid);
+  if (root.contains("solver")) readSolver(r, root["solver"], s.solver);
+  const int mode = r.choice(root, "neighbor_mode", "", {"exact", "same_cell_only"}, false);
+  if (mode >= 0) s.neighborMode = static_cast<NeighborMode>(mode);
+  if (root.contains("blocks")) {
+    readBlocks(r, root["blocks"], s.fluid.spacing, s.blocks);
+  } else {
+    r.error("/blocks", "missing: a scene needs at least one fluid block");
+  }
+  if (root.contains("colliders")) readColliders(r, root["colliders"], s.fluid.spacing, s.colliders);
+  if (root.contains("effects")) readEffects(r, root["effects"], s.effects);
+  if (root.contains("output")) {
+    const Json& o = root["output"];
+    if (r.object(o, "/output", {"ply", "csv", "every"})) {
+      r.boolean(o, "ply", "/output", s.output.ply);
+      r.boolean(o, "csv", "/output", s.output.csv);
+      r.integer(o, "every", "/output", s.output.every, 1, 1000000);
+    }
+  }
+  if (!r.errors.empty()) return r.errors;
+  return s;
+}
+
+Result<SceneDesc> loadScene(const std::string& inPath) {
+  std::ifstream in(inPath, std::ios::binary);
+  if (!in) return Errors{inPath + ": cannot open the scene file (check the path)"};
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseScene(text.str(), inPath);
+}
+
+}  // namespace sph

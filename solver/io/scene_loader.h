@@ -1,0 +1,18 @@
+// Strict JSON scene loading (nlohmann-json). Every problem is reported, all at once, as
+// "<file>: <JSON pointer>: expected <what>, found <what> (<hint>)". Unknown keys and unknown type names
+// are errors that list the valid names. The format is documented key by key in scenes/FORMAT.md.
+#pragma once
+
+#include <string>
+
+#include "core/result.h"
+#include "sph/scene.h"
+
+namespace sph {
+
+/// Parses scene JSON text; inFileName only labels the messages.
+Result<SceneDesc> parseScene(const std::string& inText, const std::string& inFileName);
+/// Reads and parses a scene file.
+Result<SceneDesc> loadScene(const std::string& inPath);
+
+}  // namespace sph

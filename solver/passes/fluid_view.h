@@ -1,0 +1,50 @@
+// FluidView: the raw column pointers of one step, taken from the ParticleStore after the sort. Passes read
+// const pointers and write only their own columns, each particle only its own entry: no atomics, no locks.
+#pragma once
+
+#include <cstdint>
+
+#include "particles/particle_store.h"
+
+namespace sph {
+
+/// Column pointers for one step (valid until the store is resized or permuted).
+struct FluidView {
+  uint32_t n = 0;
+  float *x, *y, *z;
+  float *vx, *vy, *vz;
+  float *ax, *ay, *az;
+  float *rho, *p, *m;
+  float* pOverRho2;     ///< p / rho^2, written by the equation of state for the pressure force
+  float *wgx, *wgy, *wgz;  ///< wall density gradient sum_k Phi'(d_k) n_k, written by the density pass
+};
+
+/// Builds the view; the extra columns must exist in the store.
+inline FluidView makeFluidView(ParticleStore& ioStore, ColumnId inPOverRho2, ColumnId inWgx, ColumnId inWgy,
+                               ColumnId inWgz) {
+  using S = ParticleStore;
+  FluidView v;
+  v.n = ioStore.size();
+  v.x = ioStore.floats(S::kPosX);
+  v.y = ioStore.floats(S::kPosY);
+  v.z = ioStore.floats(S::kPosZ);
+  v.vx = ioStore.floats(S::kVelX);
+  v.vy = ioStore.floats(S::kVelY);
+  v.vz = ioStore.floats(S::kVelZ);
+  v.ax = ioStore.floats(S::kAccX);
+  v.ay = ioStore.floats(S::kAccY);
+  v.az = ioStore.floats(S::kAccZ);
+  v.rho = ioStore.floats(S::kDensity);
+  v.p = ioStore.floats(S::kPressure);
+  v.m = ioStore.floats(S::kMass);
+  v.pOverRho2 = ioStore.floats(inPOverRho2);
+  v.wgx = ioStore.floats(inWgx);
+  v.wgy = ioStore.floats(inWgy);
+  v.wgz = ioStore.floats(inWgz);
+  return v;
+}
+
+/// Particles per parallel block in the neighbour passes (fixed: results do not depend on thread count).
+inline constexpr uint32_t kPassBlock = 1024;
+
+}  // namespace sph

@@ -1,0 +1,216 @@
+// Bodies of the WCSPH passes (see sph_passes.h for the equations and their sources).
+#include "passes/sph_passes.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "passes/neighbor_loop.h"
+
+namespace sph {
+namespace {
+
+/// Wall fraction and its gradient at one point. Several walls combine as the fraction of the kernel
+/// *not* left free by any of them, Phi = 1 - prod_k (1 - Phi_k): exact for one wall and for two or three
+/// perpendicular walls through the particle (3/4, 7/8), where a plain sum would count the corner region
+/// twice and over-press fluid along edges, which then climbs them.
+inline float wallTerm(const WallSet& inWalls, float inX, float inY, float inZ, Vec3& outGrad) {
+  outGrad = {0, 0, 0};
+  if (inWalls.prims == nullptr) return 0.0f;
+  constexpr int kMaxNear = 16;
+  float phis[kMaxNear];
+  Vec3 grads[kMaxNear];
+  int near = 0;
+  float freeFraction = 1.0f;
+  for (const Primitive& p : *inWalls.prims) {
+    Vec3 n;
+    const float d = p.distance(inX, inY, inZ, n);
+    if (d >= inWalls.h || near == kMaxNear) continue;
+    const float dc = std::max(d, 0.0f);
+    phis[near] = inWalls.table->phi(dc);
+    grads[near] = n * inWalls.table->dphi(dc);
+    freeFraction *= 1.0f - phis[near];
+    ++near;
+  }
+  // grad Phi = sum_k grad Phi_k prod_{l != k} (1 - Phi_l); Phi_k <= 1/2, so the division is safe.
+  for (int k = 0; k < near; ++k) outGrad = outGrad + grads[k] * (freeFraction / (1.0f - phis[k]));
+  return 1.0f - freeFraction;
+}
+
+}  // namespace
+
+template <class F, class K>
+void computeDensity(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const WallSet& inWalls,
+                    const FluidView& ioV) {
+  const float h2 = inGrid.radius() * inGrid.radius();
+  inPool.parallelFor(ioV.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    RunCache cache(inGrid);
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      const NeighborRuns& runs = cache.runsAt(ioV.x[i], ioV.y[i], ioV.z[i]);
+      F sum(0.0f);
+      forEachNeighborChunk<F>(runs, ioV.x, ioV.y, ioV.z, ioV.x[i], ioV.y[i], ioV.z[i], h2,
+                              [&](uint32_t inJ, auto inMask, F, F, F, F inR2) {
+                                const F w = inKernel.w(simd::sqrt(inR2));
+                                sum += simd::select(inMask, simd::load<F>(ioV.m + inJ) * w, F(0.0f));
+                              });
+      Vec3 grad;
+      const float phi = wallTerm(inWalls, ioV.x[i], ioV.y[i], ioV.z[i], grad);
+      ioV.rho[i] = simd::reduceAdd(sum) + inWalls.rho0 * phi;
+      ioV.wgx[i] = grad.x;
+      ioV.wgy[i] = grad.y;
+      ioV.wgz[i] = grad.z;
+    }
+  });
+}
+
+void computePressureTait(const TaskPool& inPool, const FluidView& ioV, float inRho0, float inB, int inGamma) {
+  const float invRho0 = 1.0f / inRho0;
+  inPool.parallelFor(ioV.n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      // Clamp rho >= rho0: free-surface particles lack neighbours and would otherwise get negative
+      // pressure and clump (tensile instability); B&T 2007 sec. 3.
+      const float ratio = std::max(ioV.rho[i] * invRho0, 1.0f);
+      float pw = ratio;
+      for (int k = 1; k < inGamma; ++k) pw *= ratio;
+      const float p = inB * (pw - 1.0f);
+      ioV.p[i] = p;
+      ioV.pOverRho2[i] = p / (ioV.rho[i] * ioV.rho[i]);
+    }
+  });
+}
+
+template <class F, class K>
+void computePressureAcc(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const WallSet& inWalls,
+                        Vec3 inGravity, const FluidView& ioV) {
+  const float h2 = inGrid.radius() * inGrid.radius();
+  inPool.parallelFor(ioV.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    RunCache cache(inGrid);
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      const NeighborRuns& runs = cache.runsAt(ioV.x[i], ioV.y[i], ioV.z[i]);
+      const F pri(ioV.pOverRho2[i]);
+      F ax(0.0f), ay(0.0f), az(0.0f);
+      forEachNeighborChunk<F>(runs, ioV.x, ioV.y, ioV.z, ioV.x[i], ioV.y[i], ioV.z[i], h2,
+                              [&](uint32_t inJ, auto inMask, F inDx, F inDy, F inDz, F inR2) {
+                                // Symmetric form: the pair force is equal and opposite (momentum-conserving).
+                                const F g = inKernel.gradScale(simd::sqrt(inR2));
+                                const F s = simd::select(
+                                    inMask, simd::load<F>(ioV.m + inJ) * (pri + simd::load<F>(ioV.pOverRho2 + inJ)) * g,
+                                    F(0.0f));
+                                ax -= s * inDx;
+                                ay -= s * inDy;
+                                az -= s * inDz;
+                              });
+      const float wall = -inWalls.rho0 * ioV.pOverRho2[i];
+      ioV.ax[i] = inGravity.x + simd::reduceAdd(ax) + wall * ioV.wgx[i];
+      ioV.ay[i] = inGravity.y + simd::reduceAdd(ay) + wall * ioV.wgy[i];
+      ioV.az[i] = inGravity.z + simd::reduceAdd(az) + wall * ioV.wgz[i];
+    }
+  });
+}
+
+Motion measureMotion(const TaskPool& inPool, const FluidView& inV) {
+  constexpr uint32_t kBlock = 8192;
+  std::vector<Motion> blocks(TaskPool::blockCount(inV.n, kBlock));
+  inPool.parallelFor(inV.n, kBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    Motion m;
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      const float v2 = inV.vx[i] * inV.vx[i] + inV.vy[i] * inV.vy[i] + inV.vz[i] * inV.vz[i];
+      const float a2 = inV.ax[i] * inV.ax[i] + inV.ay[i] * inV.ay[i] + inV.az[i] * inV.az[i];
+      m.maxV2 = std::max(m.maxV2, v2);
+      m.maxA2 = std::max(m.maxA2, a2);
+    }
+    blocks[inBlock] = m;
+  });
+  Motion out;
+  for (const Motion& m : blocks) {
+    out.maxV2 = std::max(out.maxV2, m.maxV2);
+    out.maxA2 = std::max(out.maxA2, m.maxA2);
+  }
+  return out;
+}
+
+void integrateVelocity(const TaskPool& inPool, const FluidView& ioV, float inDt) {
+  inPool.parallelFor(ioV.n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      ioV.vx[i] += inDt * ioV.ax[i];
+      ioV.vy[i] += inDt * ioV.ay[i];
+      ioV.vz[i] += inDt * ioV.az[i];
+    }
+  });
+}
+
+void integratePosition(const TaskPool& inPool, const FluidView& ioV, float inDt) {
+  inPool.parallelFor(ioV.n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      ioV.x[i] += inDt * ioV.vx[i];
+      ioV.y[i] += inDt * ioV.vy[i];
+      ioV.z[i] += inDt * ioV.vz[i];
+    }
+  });
+}
+
+CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPrims, const FluidView& ioV) {
+  constexpr uint32_t kBlock = 4096;
+  std::vector<CollideResult> blocks(TaskPool::blockCount(ioV.n, kBlock));
+  inPool.parallelFor(ioV.n, kBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    CollideResult r;
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      if (!(std::isfinite(ioV.x[i]) && std::isfinite(ioV.y[i]) && std::isfinite(ioV.z[i]) &&
+            std::isfinite(ioV.vx[i]) && std::isfinite(ioV.vy[i]) && std::isfinite(ioV.vz[i]))) {
+        ++r.nonFinite;
+        continue;
+      }
+      bool moved = false;
+      // A few sweeps: leaving one solid at a corner may enter its neighbour.
+      for (int sweep = 0; sweep < 3; ++sweep) {
+        bool inside = false;
+        for (const Primitive& p : inPrims) {
+          Vec3 n;
+          const float d = p.distance(ioV.x[i], ioV.y[i], ioV.z[i], n);
+          if (d >= 0.0f) continue;
+          inside = moved = true;
+          // Project to just outside the surface (a hair above it, so rounding cannot leave it inside).
+          const float push = -d + 1e-6f + 1e-6f * std::abs(d);
+          ioV.x[i] += n.x * push;
+          ioV.y[i] += n.y * push;
+          ioV.z[i] += n.z * push;
+          const float vn = ioV.vx[i] * n.x + ioV.vy[i] * n.y + ioV.vz[i] * n.z;
+          if (vn < 0.0f) {
+            // Normal: keep restitution * |vn| outwards. Tangential: Coulomb-like loss proportional to the
+            // normal impulse, never reversing the sliding direction.
+            const float tx = ioV.vx[i] - vn * n.x, ty = ioV.vy[i] - vn * n.y, tz = ioV.vz[i] - vn * n.z;
+            const float vt = std::sqrt(tx * tx + ty * ty + tz * tz);
+            const float impulse = (1.0f + p.restitution) * -vn;
+            const float keep = vt > 0.0f ? std::max(0.0f, 1.0f - p.friction * impulse / vt) : 0.0f;
+            const float vnNew = -p.restitution * vn;
+            ioV.vx[i] = tx * keep + vnNew * n.x;
+            ioV.vy[i] = ty * keep + vnNew * n.y;
+            ioV.vz[i] = tz * keep + vnNew * n.z;
+          }
+        }
+        if (!inside) break;
+      }
+      r.projected += moved ? 1u : 0u;
+    }
+    blocks[inBlock] = r;
+  });
+  CollideResult out;
+  for (const CollideResult& b : blocks) {
+    out.projected += b.projected;
+    out.nonFinite += b.nonFinite;
+  }
+  return out;
+}
+
+#define SPH_INSTANTIATE(F, K)                                                                                   \
+  template void computeDensity<F, K>(const TaskPool&, const CellGrid&, const K&, const WallSet&, const FluidView&); \
+  template void computePressureAcc<F, K>(const TaskPool&, const CellGrid&, const K&, const WallSet&, Vec3,        \
+                                         const FluidView&);
+SPH_INSTANTIATE(simd::Float1, CubicSpline)
+SPH_INSTANTIATE(simd::Float1, WendlandC2)
+#if !defined(SPH_SIMD_SCALAR)
+SPH_INSTANTIATE(simd::FloatX, CubicSpline)
+SPH_INSTANTIATE(simd::FloatX, WendlandC2)
+#endif
+#undef SPH_INSTANTIATE
+
+}  // namespace sph
