@@ -80,8 +80,13 @@ float World::chooseTimeStep(float inMaxDt, StepStatus& ioStatus) {
   const FluidView v = makeFluidView(m_store, m_pOverRho2, m_wgx, m_wgy, m_wgz);
   const Motion motion = measureMotion(m_pool, v);
   const SolverDesc& s = m_scene.solver;
-  // Monaghan 1992 / Becker & Teschner 2007 eq. (9): acoustic CFL and the force criterion.
-  float stable = s.cfl * m_h / (m_cs + std::sqrt(motion.maxV2));
+  // Monaghan 1992 / Becker & Teschner 2007 eq. (9): acoustic CFL and the force criterion. The sound speed
+  // is the Tait EOS's local one at the most compressed particle, c = c0 (rho / rho0)^((gamma - 1) / 2):
+  // with c0 alone, an impact that compresses fluid against a wall resolves its pressure wave too coarsely
+  // and the stiff EOS flings particles off with more energy than they came with.
+  const float compression = std::max(1.0f, motion.maxRho / m_scene.fluid.restDensity);
+  const float cLocal = m_cs * std::pow(compression, 0.5f * (s.gamma - 1.0f));
+  float stable = s.cfl * m_h / (cLocal + std::sqrt(motion.maxV2));
   if (motion.maxA2 > 0.0f) stable = std::min(stable, 0.25f * std::sqrt(m_h / std::sqrt(motion.maxA2)));
   for (const auto& e : m_effects) stable = std::min(stable, e->maxTimeStep(m_h));
   if (!std::isfinite(stable)) stable = s.minTimeStep;
@@ -132,7 +137,7 @@ StepStatus World::step(float inMaxDt) {
   integratePosition(m_pool, v, dt);
   timer.lap(t.integrate);
   // 10. Collide: nothing ends the step inside a solid.
-  const CollideResult c = collide(m_pool, m_prims, v);
+  const CollideResult c = collide(m_pool, m_prims, 0.5f * m_scene.fluid.spacing, v);
   timer.lap(t.collide);
   status.projected = c.projected;
   status.nonFinite = c.nonFinite;

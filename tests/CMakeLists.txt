@@ -10,6 +10,10 @@ add_executable(sph_tests
   particle_store_test.cpp
   counting_sort_test.cpp
   cell_grid_test.cpp
+  test_scenes.h
+  kernels_test.cpp
+  wcsph_test.cpp
 )
 target_link_libraries(sph_tests PRIVATE sph_solver GTest::gtest GTest::gtest_main)
-gtest_discover_tests(sph_tests PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(sph_tests TEST_FILTER "-*Heavy*" PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(sph_tests TEST_FILTER "*Heavy*" TEST_SUFFIX ".heavy" PROPERTIES LABELS heavy DISCOVERY_TIMEOUT 60)

@@ -8,6 +8,33 @@
 
 namespace sph {
 
+namespace {
+
+/// Signed distance to the axis-aligned box [lo, hi] and its gradient (nearest face inside).
+float boxSdf(Vec3 inP, Vec3 inLo, Vec3 inHi, Vec3& outN) {
+  const Vec3 c = (inLo + inHi) * 0.5f, h = (inHi - inLo) * 0.5f;
+  const float px = inP.x - c.x, py = inP.y - c.y, pz = inP.z - c.z;
+  const float qx = std::abs(px) - h.x, qy = std::abs(py) - h.y, qz = std::abs(pz) - h.z;
+  const Vec3 o{std::max(qx, 0.0f), std::max(qy, 0.0f), std::max(qz, 0.0f)};
+  const float outside = length(o);
+  if (outside > 0.0f) {
+    outN = Vec3{std::copysign(o.x, px), std::copysign(o.y, py), std::copysign(o.z, pz)} * (1.0f / outside);
+    return outside;
+  }
+  if (qx >= qy && qx >= qz) {
+    outN = {std::copysign(1.0f, px), 0, 0};
+    return qx;
+  }
+  if (qy >= qz) {
+    outN = {0, std::copysign(1.0f, py), 0};
+    return qy;
+  }
+  outN = {0, 0, std::copysign(1.0f, pz)};
+  return qz;
+}
+
+}  // namespace
+
 float Primitive::distance(float inX, float inY, float inZ, Vec3& outN) const {
   switch (kind) {
     case Kind::HalfSpace:
@@ -19,30 +46,37 @@ float Primitive::distance(float inX, float inY, float inZ, Vec3& outN) const {
       outN = l > 0.0f ? d * (1.0f / l) : Vec3{0, 0, 1};
       return l - r;
     }
-    case Kind::Box: {
-      // Standard box SDF; the normal is the gradient (nearest face inside, nearest point outside).
-      const float px = inX - a.x, py = inY - a.y, pz = inZ - a.z;
-      const float qx = std::abs(px) - b.x, qy = std::abs(py) - b.y, qz = std::abs(pz) - b.z;
-      const Vec3 o{std::max(qx, 0.0f), std::max(qy, 0.0f), std::max(qz, 0.0f)};
-      const float outside = length(o);
-      if (outside > 0.0f) {
-        outN = Vec3{std::copysign(o.x, px), std::copysign(o.y, py), std::copysign(o.z, pz)} * (1.0f / outside);
-        return outside;
+    case Kind::OpenBox: {
+      const Vec3 p{inX, inY, inZ};
+      const float t = r;
+      Vec3 nOuter, nCavity;
+      const float dOuter = boxSdf(p, {a.x - t, a.y - t, a.z - t}, {b.x + t, b.y + t, b.z}, nOuter);
+      // The cavity reaches far above the rim, so its top face never matters.
+      const float above = std::max(b.z, inZ) + 2.0f * (b.z - a.z) + 1.0f;
+      const float dCavity = boxSdf(p, a, {b.x, b.y, above}, nCavity);
+      if (dOuter >= -dCavity) {
+        outN = nOuter;
+        return dOuter;
       }
-      if (qx >= qy && qx >= qz) {
-        outN = {std::copysign(1.0f, px), 0, 0};
-        return qx;
-      }
-      if (qy >= qz) {
-        outN = {0, std::copysign(1.0f, py), 0};
-        return qy;
-      }
-      outN = {0, 0, std::copysign(1.0f, pz)};
-      return qz;
+      outN = nCavity * -1.0f;
+      return -dCavity;
     }
   }
   outN = {0, 0, 1};
   return 1e30f;
+}
+
+int Primitive::walls(float inX, float inY, float inZ, float* outD, Vec3* outN) const {
+  if (kind == Kind::OpenBox && inX > a.x && inX < b.x && inY > a.y && inY < b.y && inZ > a.z && inZ < b.z) {
+    outD[0] = inX - a.x, outN[0] = {1, 0, 0};
+    outD[1] = b.x - inX, outN[1] = {-1, 0, 0};
+    outD[2] = inY - a.y, outN[2] = {0, 1, 0};
+    outD[3] = b.y - inY, outN[3] = {0, -1, 0};
+    outD[4] = inZ - a.z, outN[4] = {0, 0, 1};
+    return 5;
+  }
+  outD[0] = distance(inX, inY, inZ, outN[0]);
+  return 1;
 }
 
 WallKernelTable::WallKernelTable(KernelType inKernel, float inH, float inSpacing) : m_h(inH) {
@@ -112,23 +146,13 @@ std::vector<Primitive> buildPrimitives(const std::vector<ColliderDesc>& inCollid
         p.r = c.radius;
         out.push_back(p);
         break;
-      case ColliderType::OpenBox: {
-        p.kind = Primitive::Kind::Box;
-        const float t = c.thickness;
-        const Vec3 lo = c.min, hi = c.max;
-        auto slab = [&](Vec3 inLo, Vec3 inHi) {
-          Primitive s = p;
-          s.a = (inLo + inHi) * 0.5f;
-          s.b = (inHi - inLo) * 0.5f;
-          out.push_back(s);
-        };
-        slab({lo.x - t, lo.y - t, lo.z - t}, {hi.x + t, hi.y + t, lo.z});  // floor
-        slab({lo.x - t, lo.y - t, lo.z}, {lo.x, hi.y + t, hi.z});          // -x wall
-        slab({hi.x, lo.y - t, lo.z}, {hi.x + t, hi.y + t, hi.z});          // +x wall
-        slab({lo.x, lo.y - t, lo.z}, {hi.x, lo.y, hi.z});                  // -y wall
-        slab({lo.x, hi.y, lo.z}, {hi.x, hi.y + t, hi.z});                  // +y wall
+      case ColliderType::OpenBox:
+        p.kind = Primitive::Kind::OpenBox;
+        p.a = c.min;
+        p.b = c.max;
+        p.r = c.thickness;
+        out.push_back(p);
         break;
-      }
     }
   }
   return out;

@@ -1,8 +1,8 @@
 // Colliders as signed-distance primitives, and the wall term of the density (the boundary handling).
 //
 // Every collider becomes one or more solid primitives with a signed distance phi(x) (negative inside the
-// solid) and an outward normal n = grad phi: a plane is a half-space, a sphere a ball, an open box five
-// solid slabs (floor and four walls, no lid).
+// solid) and an outward normal n = grad phi: a plane is a half-space, a sphere a ball, an open box a
+// shell (floor and four walls of a thickness, no lid).
 //
 // Wall contribution (the continuous limit of Akinci et al. 2012's boundary particles, as in the density
 // maps of Koschier & Bender 2017, reviewed in Koschier et al. 2019, sec. 5): a wall at distance d fills
@@ -24,15 +24,20 @@ namespace sph {
 
 /// One solid primitive with a signed distance.
 struct Primitive {
-  enum class Kind : uint8_t { HalfSpace, Ball, Box } kind;
-  Vec3 a;                 ///< half-space: point; ball: centre; box: centre
-  Vec3 b;                 ///< half-space: unit normal (out of the solid); box: half extents
-  float r = 0.0f;         ///< ball radius
+  enum class Kind : uint8_t { HalfSpace, Ball, OpenBox } kind;
+  Vec3 a;                 ///< half-space: point; ball: centre; open box: inner min corner
+  Vec3 b;                 ///< half-space: unit normal (out of the solid); open box: inner max corner
+  float r = 0.0f;         ///< ball: radius; open box: wall thickness
   float restitution = 0.0f;
   float friction = 0.0f;
 
-  /// Signed distance (negative inside the solid) and outward unit normal at (x, y, z).
+  /// Signed distance (negative inside the solid) and outward unit normal at (x, y, z). The open box is
+  /// the shell  outer box minus the cavity extended upwards:  phi = max(phi_outer, -phi_cavity), whose
+  /// normal inside the cavity is the nearest inner face's (no internal faces, unlike a union of slabs).
   float distance(float inX, float inY, float inZ, Vec3& outN) const;
+  /// The walls near a point as separate planar pieces, for the density term's corner rule: inside the
+  /// open box's cavity its five inner faces, otherwise the single distance(). Returns the count (<= 5).
+  int walls(float inX, float inY, float inZ, float* outD, Vec3* outN) const;
 };
 
 /// Phi(d) and Phi'(d) for 0 <= d <= h, tabulated once from the scene's kernel and particle spacing.

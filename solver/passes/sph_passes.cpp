@@ -22,14 +22,17 @@ inline float wallTerm(const WallSet& inWalls, float inX, float inY, float inZ, V
   int near = 0;
   float freeFraction = 1.0f;
   for (const Primitive& p : *inWalls.prims) {
-    Vec3 n;
-    const float d = p.distance(inX, inY, inZ, n);
-    if (d >= inWalls.h || near == kMaxNear) continue;
-    const float dc = std::max(d, 0.0f);
-    phis[near] = inWalls.table->phi(dc);
-    grads[near] = n * inWalls.table->dphi(dc);
-    freeFraction *= 1.0f - phis[near];
-    ++near;
+    float d[5];
+    Vec3 n[5];
+    const int count = p.walls(inX, inY, inZ, d, n);
+    for (int k = 0; k < count; ++k) {
+      if (d[k] >= inWalls.h || near == kMaxNear) continue;
+      const float dc = std::max(d[k], 0.0f);
+      phis[near] = inWalls.table->phi(dc);
+      grads[near] = n[k] * inWalls.table->dphi(dc);
+      freeFraction *= 1.0f - phis[near];
+      ++near;
+    }
   }
   // grad Phi = sum_k grad Phi_k prod_{l != k} (1 - Phi_l); Phi_k <= 1/2, so the division is safe.
   for (int k = 0; k < near; ++k) outGrad = outGrad + grads[k] * (freeFraction / (1.0f - phis[k]));
@@ -117,6 +120,7 @@ Motion measureMotion(const TaskPool& inPool, const FluidView& inV) {
       const float a2 = inV.ax[i] * inV.ax[i] + inV.ay[i] * inV.ay[i] + inV.az[i] * inV.az[i];
       m.maxV2 = std::max(m.maxV2, v2);
       m.maxA2 = std::max(m.maxA2, a2);
+      m.maxRho = std::max(m.maxRho, inV.rho[i]);
     }
     blocks[inBlock] = m;
   });
@@ -124,6 +128,7 @@ Motion measureMotion(const TaskPool& inPool, const FluidView& inV) {
   for (const Motion& m : blocks) {
     out.maxV2 = std::max(out.maxV2, m.maxV2);
     out.maxA2 = std::max(out.maxA2, m.maxA2);
+    out.maxRho = std::max(out.maxRho, m.maxRho);
   }
   return out;
 }
@@ -148,7 +153,7 @@ void integratePosition(const TaskPool& inPool, const FluidView& ioV, float inDt)
   });
 }
 
-CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPrims, const FluidView& ioV) {
+CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPrims, float inRadius, const FluidView& ioV) {
   constexpr uint32_t kBlock = 4096;
   std::vector<CollideResult> blocks(TaskPool::blockCount(ioV.n, kBlock));
   inPool.parallelFor(ioV.n, kBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
@@ -165,11 +170,11 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
         bool inside = false;
         for (const Primitive& p : inPrims) {
           Vec3 n;
-          const float d = p.distance(ioV.x[i], ioV.y[i], ioV.z[i], n);
+          const float d = p.distance(ioV.x[i], ioV.y[i], ioV.z[i], n) - inRadius;
           if (d >= 0.0f) continue;
           inside = moved = true;
-          // Project to just outside the surface (a hair above it, so rounding cannot leave it inside).
-          const float push = -d + 1e-6f + 1e-6f * std::abs(d);
+          // Project to the contact distance (a hair beyond it, so rounding cannot leave it inside).
+          const float push = -d + 1e-6f * inRadius;
           ioV.x[i] += n.x * push;
           ioV.y[i] += n.y * push;
           ioV.z[i] += n.z * push;

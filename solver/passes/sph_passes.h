@@ -5,9 +5,10 @@
 //   computePressureTait  p_i = B ((rho_i / rho0)^gamma - 1), clamped at 0         (B&T 2007 eq. 7)
 //   computePressureAcc   a_i = g - sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) grad W_ij
 //                              - rho0 (p_i/rho_i^2) sum_walls Phi'(d) n          (B&T 2007 eq. 6; walls)
-//   measureMotion        max |v|^2 and |a|^2 over fixed blocks, reduced in block order (for the CFL step)
+//   measureMotion        max |v|^2, |a|^2 and rho over fixed blocks, reduced in block order (for the CFL step)
 //   integrateVelocity / integratePosition   symplectic Euler: v += dt a, then x += dt v
-//   collide              project particles out of solids, reflect and damp the normal velocity
+//   collide              keep particle centres s/2 outside solids (the rest distance of the first layer,
+//                        where the wall term matches the lattice), reflect and damp the normal velocity
 //
 // Templates over the batch type F and kernel K; sph_passes.cpp instantiates Float1 and FloatW for both
 // kernels, so tests can check width W against width 1.
@@ -42,9 +43,9 @@ template <class F, class K>
 void computePressureAcc(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const WallSet& inWalls,
                         Vec3 inGravity, const FluidView& ioV);
 
-/// Largest squared speed and squared acceleration.
+/// Largest squared speed, squared acceleration and density.
 struct Motion {
-  float maxV2 = 0.0f, maxA2 = 0.0f;
+  float maxV2 = 0.0f, maxA2 = 0.0f, maxRho = 0.0f;
 };
 Motion measureMotion(const TaskPool& inPool, const FluidView& inV);
 
@@ -55,6 +56,7 @@ void integratePosition(const TaskPool& inPool, const FluidView& ioV, float inDt)
 struct CollideResult {
   uint32_t projected = 0, nonFinite = 0;
 };
-CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPrims, const FluidView& ioV);
+/// Keeps every particle centre at least inRadius (the particle radius, s / 2) outside every solid.
+CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPrims, float inRadius, const FluidView& ioV);
 
 }  // namespace sph

@@ -29,7 +29,7 @@ struct SolverDesc {
   SolverType type = SolverType::Wcsph;
   float gamma = 7.0f;           ///< Tait exponent (Becker & Teschner 2007, eq. 7)
   float speedOfSound = 0.0f;    ///< c_s [m/s]; 0 = automatic, 10 x the free-fall speed over the fluid height
-  float cfl = 0.4f;             ///< dt <= cfl * h / (c_s + v_max)
+  float cfl = 0.25f;            ///< dt <= cfl * h / (c_s + v_max); 0.4 let corner impacts gain energy
   float maxTimeStep = 0.005f;   ///< requested step [s]; capped when stability needs less (reported)
   float minTimeStep = 1e-6f;    ///< below this the step is held and DtBelowMinimum reported
 };
