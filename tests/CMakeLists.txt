@@ -13,7 +13,29 @@ add_executable(sph_tests
   test_scenes.h
   kernels_test.cpp
   wcsph_test.cpp
+  scene_loader_test.cpp
+  effects_test.cpp
 )
 target_link_libraries(sph_tests PRIVATE sph_solver GTest::gtest GTest::gtest_main)
+target_compile_definitions(sph_tests PRIVATE SPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                             SPH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 gtest_discover_tests(sph_tests TEST_FILTER "-*Heavy*" PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(sph_tests TEST_FILTER "*Heavy*" TEST_SUFFIX ".heavy" PROPERTIES LABELS heavy DISCOVERY_TIMEOUT 60)
+
+# The command-line runner: help, bad flags and bad scenes give clear messages and exit status 2.
+add_test(NAME cli.help COMMAND teapour --help)
+set_tests_properties(cli.help PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "usage:")
+add_test(NAME cli.unknown_option COMMAND teapour run ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --fast)
+set_tests_properties(cli.unknown_option PROPERTIES LABELS fast WILL_FAIL TRUE)
+add_test(NAME cli.unknown_option_message COMMAND teapour run ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --fast)
+set_tests_properties(cli.unknown_option_message PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "unknown option '--fast'")
+add_test(NAME cli.bad_threads COMMAND teapour run ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --threads -3)
+set_tests_properties(cli.bad_threads PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "--threads needs an integer")
+add_test(NAME cli.check_bad_scene COMMAND teapour check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_many.json)
+set_tests_properties(cli.check_bad_scene PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "bad_many.json: /solver/cfl")
+add_test(NAME cli.check_good_scene COMMAND teapour check ${PROJECT_SOURCE_DIR}/scenes/dam_break.json)
+set_tests_properties(cli.check_good_scene PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "dam_break.json: OK")
+# A short real run: writes frames and the CSV, exits 0.
+add_test(NAME cli.run_short COMMAND teapour run ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_tank.json
+         --duration 0.05 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_run)
+set_tests_properties(cli.run_short PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "ms per step: sort")

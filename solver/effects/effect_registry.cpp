@@ -1,9 +1,19 @@
 // The effect registry: one constant table of every effect and its parameters (see effect.h).
 #include <cmath>
+#include <sstream>
 
 #include "effects/effect.h"
 
 namespace sph {
+namespace {
+
+std::string fmt(float inV) {
+  std::ostringstream s;
+  s << inV;
+  return s.str();
+}
+
+}  // namespace
 
 const std::vector<EffectInfo>& effectRegistry() {
   // Function-local constant: built once, never modified, no global mutable state.
@@ -45,9 +55,8 @@ Result<std::unique_ptr<Effect>> createEffect(const EffectDesc& inDesc, ParticleS
       if (name != p.name) continue;
       found = true;
       if (!std::isfinite(value) || value < p.minValue || value > p.maxValue) {
-        errors.push_back(inWhere + "/" + name + ": expected a number in [" + std::to_string(p.minValue) + ", " +
-                         std::to_string(p.maxValue) + "], found " + std::to_string(value) + " (" + p.description +
-                         ")");
+        errors.push_back(inWhere + "/" + name + ": expected a number in [" + fmt(p.minValue) + ", " +
+                         fmt(p.maxValue) + "], found " + fmt(value) + " (" + p.description + ")");
       }
       values[k] = value;
     }

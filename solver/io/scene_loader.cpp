@@ -304,6 +304,9 @@ Result<SceneDesc> parseScene(const std::string& inText, const std::string& inFil
     root = Json::parse(inText);
   } catch (const Json::parse_error& e) {
     return Errors{inFileName + ": not valid JSON: " + e.what() + " (check commas, quotes and brackets there)"};
+  } catch (const Json::exception& e) {
+    // e.g. out_of_range.406 "number overflow parsing '1e999'": a number no double can hold.
+    return Errors{inFileName + ": not valid JSON: " + e.what() + " (numbers must be finite)"};
   }
   SceneDesc s;
   if (!r.object(root, "", {"name", "duration", "frame_rate", "gravity", "fluid", "solver", "neighbor_mode", "blocks",

@@ -1,0 +1,89 @@
+// Scene loading: every shipped scene loads and builds; every bad fixture in tests/data fails with the
+// messages listed in tests/data/bad_scenes.txt (file name and JSON path included), all at once.
+#include "io/scene_loader.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "sph/world.h"
+
+namespace sph {
+namespace {
+
+const std::string kData = SPH_TEST_DATA_DIR;
+const std::string kScenes = SPH_SCENES_DIR;
+
+std::string trim(std::string inS) {
+  while (!inS.empty() && std::isspace(static_cast<unsigned char>(inS.back()))) inS.pop_back();
+  while (!inS.empty() && std::isspace(static_cast<unsigned char>(inS.front()))) inS.erase(inS.begin());
+  return inS;
+}
+
+}  // namespace
+
+TEST(SceneLoader, EveryShippedSceneLoadsAndBuilds) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kScenes)) {
+    if (entry.path().extension() != ".json") continue;
+    ++count;
+    auto scene = loadScene(entry.path().string());
+    ASSERT_TRUE(scene.ok()) << scene.message();
+    auto world = World::create(scene.value(), 1);
+    ASSERT_TRUE(world.ok()) << entry.path() << ": " << world.message();
+    EXPECT_GT(world.value()->particles().size(), 0u);
+  }
+  EXPECT_GE(count, 3);
+}
+
+TEST(SceneLoader, MinimalSceneGetsDefaults) {
+  auto scene = loadScene(kData + "/good_minimal.json");
+  ASSERT_TRUE(scene.ok()) << scene.message();
+  EXPECT_EQ(scene.value().fluid.spacing, 0.02f);
+  EXPECT_EQ(scene.value().solver.cfl, 0.25f);
+  EXPECT_EQ(scene.value().neighborMode, NeighborMode::Exact);
+  EXPECT_TRUE(scene.value().effects.empty());
+}
+
+TEST(SceneLoader, EveryBadFixtureFailsWithItsMessages) {
+  std::ifstream list(kData + "/bad_scenes.txt");
+  ASSERT_TRUE(list) << "missing bad_scenes.txt";
+  std::map<std::string, std::vector<std::string>> expected;
+  for (std::string line; std::getline(list, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto bar = line.find('|');
+    ASSERT_NE(bar, std::string::npos) << line;
+    expected[trim(line.substr(0, bar))].push_back(trim(line.substr(bar + 1)));
+  }
+  // Every bad_*.json has at least one expectation, so no fixture goes unchecked.
+  for (const auto& entry : std::filesystem::directory_iterator(kData)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("bad_", 0) == 0 && entry.path().extension() == ".json") {
+      EXPECT_TRUE(expected.count(name)) << name;
+    }
+  }
+  for (const auto& [file, substrings] : expected) {
+    auto scene = loadScene(kData + "/" + file);
+    ASSERT_FALSE(scene.ok()) << file << " loaded but should fail";
+    const std::string all = scene.message();
+    for (const std::string& sub : substrings) EXPECT_NE(all.find(sub), std::string::npos) << file << ": wanted '" << sub << "' in:\n" << all;
+    // Messages name the file.
+    for (const std::string& e : scene.errors()) EXPECT_NE(e.find(file), std::string::npos) << e;
+  }
+}
+
+TEST(SceneLoader, AllProblemsAreReportedAtOnce) {
+  auto scene = loadScene(kData + "/bad_many.json");
+  ASSERT_FALSE(scene.ok());
+  EXPECT_GE(scene.errors().size(), 7u) << scene.message();
+}
+
+TEST(SceneLoader, MissingFileNamesThePath) {
+  auto scene = loadScene(kData + "/does_not_exist.json");
+  ASSERT_FALSE(scene.ok());
+  EXPECT_NE(scene.message().find("does_not_exist.json: cannot open"), std::string::npos);
+}
+
+}  // namespace sph
