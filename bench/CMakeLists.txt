@@ -3,3 +3,6 @@ find_package(benchmark REQUIRED)
 
 add_executable(sph_bench_neighbors neighbor_bench.cpp fluid_block.h)
 target_link_libraries(sph_bench_neighbors PRIVATE sph_solver benchmark::benchmark benchmark::benchmark_main)
+
+add_executable(sph_bench_step step_bench.cpp)
+target_link_libraries(sph_bench_step PRIVATE sph_solver benchmark::benchmark benchmark::benchmark_main)

@@ -4,8 +4,8 @@
 //   1. sort by cell      keys, counting sort, permute every persistent column     (grid/cell_grid.h)
 //   2. density           rho_i = sum_j m_j W_ij + walls                            (passes/sph_passes.h)
 //   3. pressure          Tait equation of state, clamped at 0
-//   4. forces            gravity + symmetric pressure force + wall pressure
-//   5. force effects     e.g. viscosity, in the scene's order                      (effects/)
+//   4. forces            gravity + symmetric pressure force + wall pressure (+ fused viscosity)
+//   5. force effects     other force effects, in the scene's order                 (effects/)
 //   6. time step         CFL on c_s + v_max, force and effect limits, capped to the request
 //   7. integrate v       v += dt a
 //   8. velocity effects  e.g. XSPH
@@ -57,7 +57,7 @@ void World::sortByCell() {
 }
 
 void World::computeDensityPass() {
-  const FluidView v = makeFluidView(m_store, m_pOverRho2, m_wgx, m_wgy, m_wgz);
+  const FluidView v = makeFluidView(m_store, m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz);
   const WallSet walls{&m_prims, &m_wallTable, m_scene.fluid.restDensity, m_h};
   if (m_scene.fluid.kernel == KernelType::CubicSpline) {
     computeDensity<simd::FloatW>(m_pool, m_grid, CubicSpline(m_h), walls, v);
@@ -67,17 +67,20 @@ void World::computeDensityPass() {
 }
 
 void World::computeForcesPass() {
-  const FluidView v = makeFluidView(m_store, m_pOverRho2, m_wgx, m_wgy, m_wgz);
+  const FluidView v = makeFluidView(m_store, m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz);
   const WallSet walls{&m_prims, &m_wallTable, m_scene.fluid.restDensity, m_h};
+  // Viscosity effects join the pressure force's neighbour walk (Effect::fusedViscosity).
+  float nu = 0.0f;
+  for (const auto& e : m_effects) nu += e->fusedViscosity();
   if (m_scene.fluid.kernel == KernelType::CubicSpline) {
-    computePressureAcc<simd::FloatW>(m_pool, m_grid, CubicSpline(m_h), walls, m_scene.gravity, v);
+    computePressureAcc<simd::FloatW>(m_pool, m_grid, CubicSpline(m_h), walls, m_scene.gravity, nu, v);
   } else {
-    computePressureAcc<simd::FloatW>(m_pool, m_grid, WendlandC2(m_h), walls, m_scene.gravity, v);
+    computePressureAcc<simd::FloatW>(m_pool, m_grid, WendlandC2(m_h), walls, m_scene.gravity, nu, v);
   }
 }
 
 float World::chooseTimeStep(float inMaxDt, StepStatus& ioStatus) {
-  const FluidView v = makeFluidView(m_store, m_pOverRho2, m_wgx, m_wgy, m_wgz);
+  const FluidView v = makeFluidView(m_store, m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz);
   const Motion motion = measureMotion(m_pool, v);
   const SolverDesc& s = m_scene.solver;
   // Monaghan 1992 / Becker & Teschner 2007 eq. (9): acoustic CFL and the force criterion. The sound speed
@@ -113,16 +116,17 @@ StepStatus World::step(float inMaxDt) {
   computeDensityPass();
   timer.lap(t.density);
   // 3. Pressure from the Tait equation of state.
-  FluidView v = makeFluidView(m_store, m_pOverRho2, m_wgx, m_wgy, m_wgz);
+  FluidView v = makeFluidView(m_store, m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz);
   computePressureTait(m_pool, v, m_scene.fluid.restDensity, m_tait, static_cast<int>(m_scene.solver.gamma));
   timer.lap(t.pressure);
-  // 4. Gravity and the symmetric pressure force (writes the acceleration columns).
+  // 4. Gravity and the symmetric pressure force (writes the acceleration columns), plus any viscosity
+  //    effect, fused into the same neighbour walk.
   computeForcesPass();
   timer.lap(t.forces);
-  // 5. Force effects add to the acceleration.
+  // 5. Other force effects add to the acceleration.
   const EffectContext ctxNoDt{m_pool, m_grid, v, m_scene.fluid.kernel, m_h, 0.0f};
   for (const auto& e : m_effects)
-    if (e->stage() == EffectStage::Forces) e->apply(ctxNoDt);
+    if (e->stage() == EffectStage::Forces && e->fusedViscosity() == 0.0f) e->apply(ctxNoDt);
   timer.lap(t.effects);
   // 6. Time step from the state just computed.
   const float dt = chooseTimeStep(inMaxDt, status);

@@ -28,6 +28,7 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
   w->m_grid.setRadius(w->m_h);
   w->m_grid.setMode(inScene.neighborMode);
   w->m_pOverRho2 = w->m_store.addColumn("p_over_rho2", ColumnKind::Float, Persistence::Scratch);
+  w->m_vol = w->m_store.addColumn("volume", ColumnKind::Float, Persistence::Scratch);
   w->m_wgx = w->m_store.addColumn("wall_grad_x", ColumnKind::Float, Persistence::Scratch);
   w->m_wgy = w->m_store.addColumn("wall_grad_y", ColumnKind::Float, Persistence::Scratch);
   w->m_wgz = w->m_store.addColumn("wall_grad_z", ColumnKind::Float, Persistence::Scratch);

@@ -181,14 +181,14 @@ TEST(Wcsph, DensityAndForcePassesAtWidthWEqualWidth1) {
   w->advanceTo(0.1);  // a moving, irregular state
   w->step(1.0f);      // sorted grid matches the positions
   ParticleStore& s = w->particles();
-  const ColumnId pr = *s.findColumn("p_over_rho2"), gx = *s.findColumn("wall_grad_x"), gy = *s.findColumn("wall_grad_y"),
+  const ColumnId pr = *s.findColumn("p_over_rho2"), vol = *s.findColumn("volume"), gx = *s.findColumn("wall_grad_x"), gy = *s.findColumn("wall_grad_y"),
                  gz = *s.findColumn("wall_grad_z");
   // Re-sort so the grid indexes the current order, then run each pass at both widths.
   CellGrid grid;
   grid.setRadius(w->supportRadius());
   grid.rebuild(w->pool(), s.floats(ParticleStore::kPosX), s.floats(ParticleStore::kPosY), s.floats(ParticleStore::kPosZ), s.size());
   s.permute(w->pool(), grid.permutation());
-  const FluidView v = makeFluidView(s, pr, gx, gy, gz);
+  const FluidView v = makeFluidView(s, pr, vol, gx, gy, gz);
   const WallKernelTable table(KernelType::CubicSpline, w->supportRadius(), scene.fluid.spacing);
   const WallSet walls{&w->primitives(), &table, 1000.0f, w->supportRadius()};
   const CubicSpline k(w->supportRadius());
@@ -196,9 +196,9 @@ TEST(Wcsph, DensityAndForcePassesAtWidthWEqualWidth1) {
   const std::vector<float> rho1(v.rho, v.rho + v.n);
   computeDensity<simd::FloatW>(w->pool(), grid, k, walls, v);
   computePressureTait(w->pool(), v, 1000.0f, 1e5f, 7);
-  computePressureAcc<simd::Float1>(w->pool(), grid, k, walls, scene.gravity, v);
+  computePressureAcc<simd::Float1>(w->pool(), grid, k, walls, scene.gravity, 0.01f, v);
   const std::vector<float> az1(v.az, v.az + v.n);
-  computePressureAcc<simd::FloatW>(w->pool(), grid, k, walls, scene.gravity, v);
+  computePressureAcc<simd::FloatW>(w->pool(), grid, k, walls, scene.gravity, 0.01f, v);
   float maxAz = 0;
   for (uint32_t i = 0; i < v.n; ++i) maxAz = std::max(maxAz, std::abs(az1[i]));
   for (uint32_t i = 0; i < v.n; ++i) {

@@ -45,6 +45,10 @@ class Effect {
   virtual void apply(const EffectContext& inCtx) = 0;
   /// Largest stable step this effect allows for support radius h (infinity when unconstrained).
   virtual float maxTimeStep(float) const { return 1e30f; }
+  /// A Forces-stage effect that is a Mueller-2003 viscosity term may be summed inside the pressure-force
+  /// neighbour loop instead of a pass of its own (one neighbour walk instead of two; the sum is the same
+  /// up to rounding). Returns its kinematic viscosity, or 0 if it cannot be fused.
+  virtual float fusedViscosity() const { return 0.0f; }
 };
 
 /// One parameter of an effect, declared once for the loader, the docs and the error messages.

@@ -2,7 +2,9 @@
 // applications", eq. (22): a_i += nu sum_j (m_j / rho_j) (v_j - v_i) lap W_visc(r_ij), with their
 // viscosity kernel's Laplacian 45 / (pi h^6) (h - r). Symmetric in i and j up to the volumes, so it
 // damps relative motion without creating net momentum. Stable for dt <= 0.125 h^2 / nu (explicit
-// diffusion limit, Monaghan 1992). Uses no columns of its own.
+// diffusion limit, Monaghan 1992). Uses no columns of its own. The step normally fuses it into the
+// pressure-force pass (Effect::fusedViscosity, same formula in passes/sph_passes.cpp); apply() is the
+// stand-alone pass, used by tests to check the fused sum.
 #include <algorithm>
 
 #include "effects/effect.h"
@@ -17,6 +19,7 @@ class ViscosityMuller2003 final : public Effect {
   const char* type() const override { return "viscosity"; }
   EffectStage stage() const override { return EffectStage::Forces; }
   float maxTimeStep(float inH) const override { return m_nu > 0.0f ? 0.125f * inH * inH / m_nu : 1e30f; }
+  float fusedViscosity() const override { return m_nu; }
 
   void apply(const EffectContext& inCtx) override { run<simd::FloatW>(inCtx); }
 
@@ -35,11 +38,11 @@ class ViscosityMuller2003 final : public Effect {
         F sx(0.0f), sy(0.0f), sz(0.0f);
         forEachNeighborChunk<F>(runs, v.x, v.y, v.z, v.x[i], v.y[i], v.z[i], h2,
                                 [&](uint32_t inJ, auto inMask, F, F, F, F inR2) {
-                                  const F vol = simd::load<F>(v.m + inJ) / simd::load<F>(v.rho + inJ);
+                                  const F vol = simd::load<F>(v.vol + inJ);
                                   const F k = simd::select(inMask, vol * lap.lap(simd::sqrt(inR2)), F(0.0f));
-                                  sx += k * (simd::load<F>(v.vx + inJ) - vxi);
-                                  sy += k * (simd::load<F>(v.vy + inJ) - vyi);
-                                  sz += k * (simd::load<F>(v.vz + inJ) - vzi);
+                                  sx = simd::fma(k, simd::load<F>(v.vx + inJ) - vxi, sx);
+                                  sy = simd::fma(k, simd::load<F>(v.vy + inJ) - vyi, sy);
+                                  sz = simd::fma(k, simd::load<F>(v.vz + inJ) - vzi, sz);
                                 });
         v.ax[i] += nu * simd::reduceAdd(sx);
         v.ay[i] += nu * simd::reduceAdd(sy);

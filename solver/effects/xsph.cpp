@@ -43,11 +43,11 @@ class Xsph final : public Effect {
         F sx(0.0f), sy(0.0f), sz(0.0f);
         forEachNeighborChunk<F>(runs, v.x, v.y, v.z, v.x[i], v.y[i], v.z[i], h2,
                                 [&](uint32_t inJ, auto inMask, F, F, F, F inR2) {
-                                  const F vol = simd::load<F>(v.m + inJ) / simd::load<F>(v.rho + inJ);
+                                  const F vol = simd::load<F>(v.vol + inJ);
                                   const F k = simd::select(inMask, vol * inKernel.w(simd::sqrt(inR2)), F(0.0f));
-                                  sx += k * (simd::load<F>(v.vx + inJ) - vxi);
-                                  sy += k * (simd::load<F>(v.vy + inJ) - vyi);
-                                  sz += k * (simd::load<F>(v.vz + inJ) - vzi);
+                                  sx = simd::fma(k, simd::load<F>(v.vx + inJ) - vxi, sx);
+                                  sy = simd::fma(k, simd::load<F>(v.vy + inJ) - vyi, sy);
+                                  sz = simd::fma(k, simd::load<F>(v.vz + inJ) - vzi, sz);
                                 });
         ox[i] = v.vx[i] + c * simd::reduceAdd(sx);
         oy[i] = v.vy[i] + c * simd::reduceAdd(sy);

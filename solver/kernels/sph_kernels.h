@@ -7,8 +7,10 @@
 //   WendlandC2   Wendland 1995 C2 in 3D, support h:  W = 21 / (2 pi h^3) (1 - q)^4 (1 + 4q).
 //   Viscosity Laplacian of Mueller et al. 2003, eq. (22): lap W = 45 / (pi h^6) (h - r).
 //
-// gradScale(r) returns dW/dr / r, so grad W(x_ij) = gradScale(r) * x_ij: one value per pair, no division
-// by r for r -> 0 (both kernels have dW/dr ~ r near the origin, so the ratio stays finite).
+// gradScale(r) returns dW/dr / r, so grad W(x_ij) = gradScale * x_ij: one value per pair. Near r = 0 both
+// kernels have dW/dr ~ r, and the branch used there does not touch 1/r, so the ratio stays finite.
+// (Measured: computing r and 1/r with rsqrt14 + a Newton step instead of sqrt and a divide made the
+// 100k step 16.6 -> 19.3 ms on Zen 4, so the passes use sqrt.)
 #pragma once
 
 #include <numbers>
@@ -35,19 +37,24 @@ struct CubicSpline {
   F w(F inR) const {
     const F q = inR * F(invH);
     const F oneMinusQ = simd::max(F(1.0f) - q, F(0.0f));
-    const F inner = F(k) * (F(6.0f) * q * q * (q - F(1.0f)) + F(1.0f));
+    const F inner = simd::fma(F(6.0f * k) * q * q, q - F(1.0f), F(k));
     const F outer = F(2.0f * k) * oneMinusQ * oneMinusQ * oneMinusQ;
+    return simd::select(q <= F(0.5f), inner, outer);
+  }
+  /// (dW/dr) / r, given r and 1 / r.
+  template <class F>
+  F gradScale(F inR, F inInvR) const {
+    const F q = inR * F(invH);
+    const F oneMinusQ = simd::max(F(1.0f) - q, F(0.0f));
+    // dW/dq = l q (3q - 2) inside, -l (1 - q)^2 outside; dW/dr = dW/dq / h; divide by r = q h.
+    const F inner = F(l * invH * invH) * (F(3.0f) * q - F(2.0f));
+    const F outer = F(-l * invH) * oneMinusQ * oneMinusQ * inInvR;
     return simd::select(q <= F(0.5f), inner, outer);
   }
   /// (dW/dr) / r.
   template <class F>
   F gradScale(F inR) const {
-    const F q = inR * F(invH);
-    const F oneMinusQ = simd::max(F(1.0f) - q, F(0.0f));
-    // dW/dq = l q (3q - 2) inside, -l (1 - q)^2 outside; dW/dr = dW/dq / h; divide by r = q h.
-    const F inner = F(l * invH * invH) * (F(3.0f) * q - F(2.0f));
-    const F outer = F(-l * invH * invH) * oneMinusQ * oneMinusQ / simd::max(q, F(1e-6f));
-    return simd::select(q <= F(0.5f), inner, outer);
+    return gradScale(inR, F(1.0f) / simd::max(inR, F(1e-30f)));
   }
 };
 
@@ -63,6 +70,10 @@ struct WendlandC2 {
     const F a = simd::max(F(1.0f) - q, F(0.0f));
     const F a2 = a * a;
     return F(k) * a2 * a2 * (F(1.0f) + F(4.0f) * q);
+  }
+  template <class F>
+  F gradScale(F inR, F) const {
+    return gradScale(inR);
   }
   template <class F>
   F gradScale(F inR) const {

@@ -16,12 +16,13 @@ struct FluidView {
   float *ax, *ay, *az;
   float *rho, *p, *m;
   float* pOverRho2;     ///< p / rho^2, written by the equation of state for the pressure force
+  float* vol;           ///< particle volume m / rho, written by the equation of state (effects read it)
   float *wgx, *wgy, *wgz;  ///< wall density gradient sum_k Phi'(d_k) n_k, written by the density pass
 };
 
 /// Builds the view; the extra columns must exist in the store.
-inline FluidView makeFluidView(ParticleStore& ioStore, ColumnId inPOverRho2, ColumnId inWgx, ColumnId inWgy,
-                               ColumnId inWgz) {
+inline FluidView makeFluidView(ParticleStore& ioStore, ColumnId inPOverRho2, ColumnId inVol, ColumnId inWgx,
+                               ColumnId inWgy, ColumnId inWgz) {
   using S = ParticleStore;
   FluidView v;
   v.n = ioStore.size();
@@ -38,6 +39,7 @@ inline FluidView makeFluidView(ParticleStore& ioStore, ColumnId inPOverRho2, Col
   v.p = ioStore.floats(S::kPressure);
   v.m = ioStore.floats(S::kMass);
   v.pOverRho2 = ioStore.floats(inPOverRho2);
+  v.vol = ioStore.floats(inVol);
   v.wgx = ioStore.floats(inWgx);
   v.wgy = ioStore.floats(inWgy);
   v.wgz = ioStore.floats(inWgz);

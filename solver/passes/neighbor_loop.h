@@ -20,7 +20,8 @@ inline void forEachNeighborChunk(const NeighborRuns& inRuns, const float* inX, c
       const F dx = xi - simd::load<F>(inX + j);
       const F dy = yi - simd::load<F>(inY + j);
       const F dz = zi - simd::load<F>(inZ + j);
-      const F r2 = dx * dx + dy * dy + dz * dz;
+      // Explicit FMAs (the build disables implicit contraction): fewer operations in the hottest loop.
+      const F r2 = simd::fma(dz, dz, simd::fma(dy, dy, dx * dx));
       const auto mask = (r2 < h2) & simd::tailMask<F>(static_cast<int>(run.end - j));
       inFn(j, mask, dx, dy, dz, r2);
     }

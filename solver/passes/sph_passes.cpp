@@ -53,7 +53,7 @@ void computeDensity(const TaskPool& inPool, const CellGrid& inGrid, const K& inK
       forEachNeighborChunk<F>(runs, ioV.x, ioV.y, ioV.z, ioV.x[i], ioV.y[i], ioV.z[i], h2,
                               [&](uint32_t inJ, auto inMask, F, F, F, F inR2) {
                                 const F w = inKernel.w(simd::sqrt(inR2));
-                                sum += simd::select(inMask, simd::load<F>(ioV.m + inJ) * w, F(0.0f));
+                                sum = simd::fma(simd::select(inMask, simd::load<F>(ioV.m + inJ), F(0.0f)), w, sum);
                               });
       Vec3 grad;
       const float phi = wallTerm(inWalls, ioV.x[i], ioV.y[i], ioV.z[i], grad);
@@ -77,37 +77,63 @@ void computePressureTait(const TaskPool& inPool, const FluidView& ioV, float inR
       const float p = inB * (pw - 1.0f);
       ioV.p[i] = p;
       ioV.pOverRho2[i] = p / (ioV.rho[i] * ioV.rho[i]);
+      ioV.vol[i] = ioV.m[i] / ioV.rho[i];
+    }
+  });
+}
+
+template <class F, class K, bool kViscous>
+void pressureAccImpl(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const WallSet& inWalls,
+                     Vec3 inGravity, float inNu, const FluidView& ioV) {
+  const float h2 = inGrid.radius() * inGrid.radius();
+  const ViscosityLaplacian lap(inGrid.radius());
+  inPool.parallelFor(ioV.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    RunCache cache(inGrid);
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      const NeighborRuns& runs = cache.runsAt(ioV.x[i], ioV.y[i], ioV.z[i]);
+      const F pri(ioV.pOverRho2[i]);
+      const F vxi(ioV.vx[i]), vyi(ioV.vy[i]), vzi(ioV.vz[i]);
+      F ax(0.0f), ay(0.0f), az(0.0f), sx(0.0f), sy(0.0f), sz(0.0f);
+      forEachNeighborChunk<F>(runs, ioV.x, ioV.y, ioV.z, ioV.x[i], ioV.y[i], ioV.z[i], h2,
+                              [&](uint32_t inJ, auto inMask, F inDx, F inDy, F inDz, F inR2) {
+                                // Symmetric form: the pair force is equal and opposite (momentum-conserving).
+                                const F r = simd::sqrt(inR2);
+                                const F g = inKernel.gradScale(r);
+                                // s = -m_j (p_i/rho_i^2 + p_j/rho_j^2) dW/dr / r, so a += s * x_ij.
+                                const F s = simd::select(
+                                    inMask, simd::load<F>(ioV.m + inJ) * (pri + simd::load<F>(ioV.pOverRho2 + inJ)) * -g,
+                                    F(0.0f));
+                                ax = simd::fma(s, inDx, ax);
+                                ay = simd::fma(s, inDy, ay);
+                                az = simd::fma(s, inDz, az);
+                                if constexpr (kViscous) {
+                                  const F k = simd::select(inMask, simd::load<F>(ioV.vol + inJ) * lap.lap(r), F(0.0f));
+                                  sx = simd::fma(k, simd::load<F>(ioV.vx + inJ) - vxi, sx);
+                                  sy = simd::fma(k, simd::load<F>(ioV.vy + inJ) - vyi, sy);
+                                  sz = simd::fma(k, simd::load<F>(ioV.vz + inJ) - vzi, sz);
+                                }
+                              });
+      const float wall = -inWalls.rho0 * ioV.pOverRho2[i];
+      ioV.ax[i] = inGravity.x + simd::reduceAdd(ax) + wall * ioV.wgx[i];
+      ioV.ay[i] = inGravity.y + simd::reduceAdd(ay) + wall * ioV.wgy[i];
+      ioV.az[i] = inGravity.z + simd::reduceAdd(az) + wall * ioV.wgz[i];
+      if constexpr (kViscous) {
+        ioV.ax[i] += inNu * simd::reduceAdd(sx);
+        ioV.ay[i] += inNu * simd::reduceAdd(sy);
+        ioV.az[i] += inNu * simd::reduceAdd(sz);
+      }
     }
   });
 }
 
 template <class F, class K>
 void computePressureAcc(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const WallSet& inWalls,
-                        Vec3 inGravity, const FluidView& ioV) {
-  const float h2 = inGrid.radius() * inGrid.radius();
-  inPool.parallelFor(ioV.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-    RunCache cache(inGrid);
-    for (uint32_t i = inBegin; i < inEnd; ++i) {
-      const NeighborRuns& runs = cache.runsAt(ioV.x[i], ioV.y[i], ioV.z[i]);
-      const F pri(ioV.pOverRho2[i]);
-      F ax(0.0f), ay(0.0f), az(0.0f);
-      forEachNeighborChunk<F>(runs, ioV.x, ioV.y, ioV.z, ioV.x[i], ioV.y[i], ioV.z[i], h2,
-                              [&](uint32_t inJ, auto inMask, F inDx, F inDy, F inDz, F inR2) {
-                                // Symmetric form: the pair force is equal and opposite (momentum-conserving).
-                                const F g = inKernel.gradScale(simd::sqrt(inR2));
-                                const F s = simd::select(
-                                    inMask, simd::load<F>(ioV.m + inJ) * (pri + simd::load<F>(ioV.pOverRho2 + inJ)) * g,
-                                    F(0.0f));
-                                ax -= s * inDx;
-                                ay -= s * inDy;
-                                az -= s * inDz;
-                              });
-      const float wall = -inWalls.rho0 * ioV.pOverRho2[i];
-      ioV.ax[i] = inGravity.x + simd::reduceAdd(ax) + wall * ioV.wgx[i];
-      ioV.ay[i] = inGravity.y + simd::reduceAdd(ay) + wall * ioV.wgy[i];
-      ioV.az[i] = inGravity.z + simd::reduceAdd(az) + wall * ioV.wgz[i];
-    }
-  });
+                        Vec3 inGravity, float inNu, const FluidView& ioV) {
+  if (inNu > 0.0f) {
+    pressureAccImpl<F, K, true>(inPool, inGrid, inKernel, inWalls, inGravity, inNu, ioV);
+  } else {
+    pressureAccImpl<F, K, false>(inPool, inGrid, inKernel, inWalls, inGravity, 0.0f, ioV);
+  }
 }
 
 Motion measureMotion(const TaskPool& inPool, const FluidView& inV) {
@@ -208,7 +234,7 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
 
 #define SPH_INSTANTIATE(F, K)                                                                                   \
   template void computeDensity<F, K>(const TaskPool&, const CellGrid&, const K&, const WallSet&, const FluidView&); \
-  template void computePressureAcc<F, K>(const TaskPool&, const CellGrid&, const K&, const WallSet&, Vec3,        \
+  template void computePressureAcc<F, K>(const TaskPool&, const CellGrid&, const K&, const WallSet&, Vec3, float, \
                                          const FluidView&);
 SPH_INSTANTIATE(simd::Float1, CubicSpline)
 SPH_INSTANTIATE(simd::Float1, WendlandC2)

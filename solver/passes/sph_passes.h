@@ -36,12 +36,13 @@ template <class F, class K>
 void computeDensity(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const WallSet& inWalls,
                     const FluidView& ioV);
 
-/// Tait equation of state; inGamma is an integer exponent 1..7. Also writes p / rho^2.
+/// Tait equation of state; inGamma is an integer exponent 1..7. Also writes p / rho^2 and V = m / rho.
 void computePressureTait(const TaskPool& inPool, const FluidView& ioV, float inRho0, float inB, int inGamma);
 
+/// inNu > 0 also sums Mueller 2003 viscosity nu sum_j V_j (v_j - v_i) lap W_ij in the same neighbour walk.
 template <class F, class K>
 void computePressureAcc(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const WallSet& inWalls,
-                        Vec3 inGravity, const FluidView& ioV);
+                        Vec3 inGravity, float inNu, const FluidView& ioV);
 
 /// Largest squared speed, squared acceleration and density.
 struct Motion {

@@ -62,6 +62,8 @@ inline float reduceAdd(Float1 inV) { return inV.v; }
 inline float reduceMax(Float1 inV) { return inV.v; }
 inline float lane0(Float1 inV) { return inV.v; }
 inline Float1 sqrt(Float1 inV) { return {std::sqrt(inV.v)}; }
+/// a * b + c with one rounding (the same at every width, so width 1 still matches width W).
+inline Float1 fma(Float1 inA, Float1 inB, Float1 inC) { return {std::fma(inA.v, inB.v, inC.v)}; }
 inline Float1 max(Float1 inA, Float1 inB) { return {inA.v > inB.v ? inA.v : inB.v}; }
 inline Float1 min(Float1 inA, Float1 inB) { return {inA.v < inB.v ? inA.v : inB.v}; }
 inline bool any(Mask1 inM) { return inM.v; }
@@ -96,6 +98,7 @@ inline float reduceMax(FloatX inV) {
   return m;
 }
 inline FloatX sqrt(FloatX inV) { return xsimd::sqrt(inV); }
+inline FloatX fma(FloatX inA, FloatX inB, FloatX inC) { return xsimd::fma(inA, inB, inC); }
 inline FloatX max(FloatX inA, FloatX inB) { return xsimd::max(inA, inB); }
 inline FloatX min(FloatX inA, FloatX inB) { return xsimd::min(inA, inB); }
 inline bool any(MaskX inM) { return xsimd::any(inM); }

@@ -85,7 +85,7 @@ class World {
   std::vector<Primitive> m_prims;
   WallKernelTable m_wallTable;
   std::vector<std::unique_ptr<Effect>> m_effects;
-  ColumnId m_pOverRho2, m_wgx, m_wgy, m_wgz;
+  ColumnId m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz;
   float m_h = 0, m_cs = 0, m_tait = 0, m_lastDt = 0;
   double m_time = 0;
   uint64_t m_steps = 0;

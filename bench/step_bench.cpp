@@ -1,0 +1,95 @@
+// WCSPH step benchmarks: one whole step at N = 10k, 100k, 1M on 1 and 2 threads, with the per-stage split
+// (sort, density, pressure, forces, effects, integrate, collide) as counters in ms per step; and the cost
+// of optional effects, including "none" (an unlisted effect costs nothing: same time, fewer bytes).
+//
+// The scene: a dam-break column (2 : 1 : 1 block at spacing 1 cm) in an open box, advanced 20 steps
+// before timing so the state is moving and the sort is not trivially presorted.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "sph/world.h"
+
+namespace sph::bench {
+namespace {
+
+SceneDesc damBreakScene(uint32_t inN, std::vector<EffectDesc> inEffects, KernelType inKernel = KernelType::CubicSpline) {
+  SceneDesc s;
+  s.fluid.kernel = inKernel;
+  s.name = "bench_dam_break";
+  const float spacing = 0.01f;
+  // Block a x a x 2a holding ~inN particles.
+  const float a = spacing * std::cbrt(float(inN) / 2.0f);
+  s.fluid.spacing = spacing;
+  s.blocks.push_back({{0, 0, 0}, {a, a, 2.0f * a}, {0, 0, 0}});
+  ColliderDesc box;
+  box.type = ColliderType::OpenBox;
+  box.min = {0, 0, 0};
+  box.max = {4.0f * a, a, 3.0f * a};
+  box.thickness = 2.0f * spacing;
+  s.colliders.push_back(box);
+  s.effects = std::move(inEffects);
+  return s;
+}
+
+void runStep(benchmark::State& ioState, std::vector<EffectDesc> inEffects,
+             KernelType inKernel = KernelType::CubicSpline) {
+  const uint32_t n = static_cast<uint32_t>(ioState.range(0));
+  auto created = World::create(damBreakScene(n, std::move(inEffects), inKernel), static_cast<int>(ioState.range(1)));
+  if (!created) {
+    ioState.SkipWithError(created.message().c_str());
+    return;
+  }
+  World& w = *created.value();
+  for (int k = 0; k < 20; ++k) w.step(1.0f);
+  w.resetStageTimes();
+  for (auto _ : ioState) w.step(1.0f);
+  const StageTimes& t = w.stageTimes();
+  const double steps = std::max<double>(1, double(t.steps));
+  ioState.counters["particles"] = w.particles().size();
+  ioState.counters["ns_per_particle_step"] = 1e6 * t.total / steps / w.particles().size();
+  ioState.counters["sort_ms"] = t.sort / steps;
+  ioState.counters["density_ms"] = t.density / steps;
+  ioState.counters["pressure_ms"] = t.pressure / steps;
+  ioState.counters["forces_ms"] = t.forces / steps;
+  ioState.counters["effects_ms"] = t.effects / steps;
+  ioState.counters["integrate_ms"] = t.integrate / steps;
+  ioState.counters["collide_ms"] = t.collide / steps;
+  ioState.counters["store_MiB"] = double(w.particles().bytes()) / (1024.0 * 1024.0);
+}
+
+void BM_WcsphStep(benchmark::State& ioState) { runStep(ioState, {{"viscosity", {{"nu", 0.002f}}}}); }
+void BM_WcsphStepWendland(benchmark::State& ioState) {
+  runStep(ioState, {{"viscosity", {{"nu", 0.002f}}}}, KernelType::WendlandC2);
+}
+void BM_WcsphStepNoEffects(benchmark::State& ioState) { runStep(ioState, {}); }
+void BM_WcsphStepXsph(benchmark::State& ioState) { runStep(ioState, {{"xsph", {}}}); }
+void BM_WcsphStepViscosityXsph(benchmark::State& ioState) {
+  runStep(ioState, {{"viscosity", {{"nu", 0.002f}}}, {"xsph", {}}});
+}
+
+void minStat(benchmark::internal::Benchmark* ioB) {
+  ioB->Unit(benchmark::kMillisecond)->UseRealTime()->ArgNames({"N", "threads"});
+  ioB->ComputeStatistics("min", [](const std::vector<double>& inV) { return *std::min_element(inV.begin(), inV.end()); });
+}
+
+void sizes(benchmark::internal::Benchmark* ioB) {
+  for (int threads : {1, 2})
+    for (int n : {10000, 100000, 1000000}) ioB->Args({n, threads});
+  minStat(ioB);
+}
+
+void effectSizes(benchmark::internal::Benchmark* ioB) {
+  ioB->Args({100000, 2});
+  minStat(ioB);
+}
+
+BENCHMARK(BM_WcsphStep)->Apply(sizes);
+BENCHMARK(BM_WcsphStepWendland)->Apply(effectSizes);
+BENCHMARK(BM_WcsphStepNoEffects)->Apply(effectSizes);
+BENCHMARK(BM_WcsphStepXsph)->Apply(effectSizes);
+BENCHMARK(BM_WcsphStepViscosityXsph)->Apply(effectSizes);
+
+}  // namespace
+}  // namespace sph::bench
