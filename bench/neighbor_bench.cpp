@@ -42,6 +42,11 @@ struct Fixture {
     pairSum<F>(pool, grid, store.floats(ParticleStore::kPosX), store.floats(ParticleStore::kPosY),
                store.floats(ParticleStore::kPosZ), store.size(), {sum.data(), count.data()});
   }
+  template <class F>
+  void pairsGathered() {
+    pairSumGathered<F>(pool, grid, store.floats(ParticleStore::kPosX), store.floats(ParticleStore::kPosY),
+                       store.floats(ParticleStore::kPosZ), store.size(), {sum.data(), count.data()});
+  }
   void report(benchmark::State& ioState) {
     pairs<simd::FloatW>();
     double totalPairs = 0, candidates = 0;
@@ -72,6 +77,21 @@ void BM_SortRebuild(benchmark::State& ioState) {
 void BM_PairPass(benchmark::State& ioState) {
   Fixture f(static_cast<uint32_t>(ioState.range(0)), static_cast<int>(ioState.range(1)), NeighborMode::Exact);
   for (auto _ : ioState) f.pairs<simd::FloatW>();
+  f.report(ioState);
+}
+
+void BM_PairPassGathered(benchmark::State& ioState) {
+  Fixture f(static_cast<uint32_t>(ioState.range(0)), static_cast<int>(ioState.range(1)), NeighborMode::Exact);
+  for (auto _ : ioState) f.pairsGathered<simd::FloatW>();
+  f.report(ioState);
+}
+
+void BM_RebuildPlusPairPassGathered(benchmark::State& ioState) {
+  Fixture f(static_cast<uint32_t>(ioState.range(0)), static_cast<int>(ioState.range(1)), NeighborMode::Exact);
+  for (auto _ : ioState) {
+    f.rebuild();
+    f.pairsGathered<simd::FloatW>();
+  }
   f.report(ioState);
 }
 
@@ -110,6 +130,8 @@ void sizesAndThreads(benchmark::internal::Benchmark* ioB) {
 BENCHMARK(BM_SortRebuild)->Apply(sizesAndThreads);
 BENCHMARK(BM_PairPass)->Apply(sizesAndThreads);
 BENCHMARK(BM_RebuildPlusPairPass)->Apply(sizesAndThreads);
+BENCHMARK(BM_PairPassGathered)->Apply(sizesAndThreads);
+BENCHMARK(BM_RebuildPlusPairPassGathered)->Apply(sizesAndThreads);
 BENCHMARK(BM_PairPassScalar)->Apply(sizesAndThreads);
 BENCHMARK(BM_PairPassSameCellOnly)->Apply(sizesAndThreads);
 

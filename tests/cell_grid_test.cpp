@@ -37,6 +37,7 @@ struct GridRun {
   std::vector<std::vector<uint32_t>> sets;  ///< by original id
   std::vector<uint32_t> perm;
   std::vector<uint32_t> count1, countW;     ///< pairSum counts at width 1 and W, by original id
+  std::vector<uint32_t> countG1, countGW;   ///< pairSumGathered counts at width 1 and W
   std::vector<float> sum1, sumW;
 };
 
@@ -76,12 +77,20 @@ GridRun gridSearch(const Points& inP, float inH, int inThreads, NeighborMode inM
   std::vector<uint32_t> c1(n + 16), cW(n + 16);
   pairSum<simd::Float1>(pool, grid, x, y, z, n, {s1.data(), c1.data()});
   pairSum<simd::FloatW>(pool, grid, x, y, z, n, {sW.data(), cW.data()});
+  std::vector<float> g1(n + 16), gW(n + 16);
+  std::vector<uint32_t> cg1(n + 16), cgW(n + 16);
+  pairSumGathered<simd::Float1>(pool, grid, x, y, z, n, {g1.data(), cg1.data()});
+  pairSumGathered<simd::FloatW>(pool, grid, x, y, z, n, {gW.data(), cgW.data()});
+  out.countG1.resize(n);
+  out.countGW.resize(n);
   out.count1.resize(n);
   out.countW.resize(n);
   out.sum1.resize(n);
   out.sumW.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
     out.count1[id[i]] = c1[i];
+    out.countG1[id[i]] = cg1[i];
+    out.countGW[id[i]] = cgW[i];
     out.countW[id[i]] = cW[i];
     out.sum1[id[i]] = s1[i];
     out.sumW[id[i]] = sW[i];
@@ -98,6 +107,8 @@ void expectExact(const Points& inP, float inH, uint32_t inTableBits = 0, bool in
                                         << inP.z[i] << ")";
     ASSERT_EQ(got.count1[i], expected[i].size());
     ASSERT_EQ(got.countW[i], expected[i].size());
+    ASSERT_EQ(got.countG1[i], expected[i].size()) << "gathered, width 1";
+    ASSERT_EQ(got.countGW[i], expected[i].size()) << "gathered, width W";
     ASSERT_NEAR(got.sumW[i], got.sum1[i], 1e-4f * std::max(1.0f, std::abs(got.sum1[i])));
     pairs += expected[i].size();
   }

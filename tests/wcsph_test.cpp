@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "effects/effect.h"
 #include "passes/sph_passes.h"
 #include "sph/world.h"
 #include "test_scenes.h"
@@ -204,6 +205,16 @@ TEST(Wcsph, DensityAndForcePassesAtWidthWEqualWidth1) {
   for (uint32_t i = 0; i < v.n; ++i) {
     ASSERT_NEAR(v.rho[i], rho1[i], 1e-4f * rho1[i]) << i;
     ASSERT_NEAR(v.az[i], az1[i], 1e-4f * maxAz) << i;
+  }
+  // The viscosity fused into the force pass equals the stand-alone effect pass.
+  const std::vector<float> azFused(v.az, v.az + v.n), axFused(v.ax, v.ax + v.n);
+  computePressureAcc<simd::FloatW>(w->pool(), grid, k, walls, scene.gravity, 0.0f, v);
+  auto visc = createEffect({"viscosity", {{"nu", 0.01f}}}, s, "test");
+  ASSERT_TRUE(visc.ok());
+  visc.value()->apply(EffectContext{w->pool(), grid, v, KernelType::CubicSpline, w->supportRadius(), 0.0f});
+  for (uint32_t i = 0; i < v.n; ++i) {
+    ASSERT_NEAR(v.az[i], azFused[i], 1e-4f * maxAz) << i;
+    ASSERT_NEAR(v.ax[i], axFused[i], 1e-4f * maxAz) << i;
   }
 }
 

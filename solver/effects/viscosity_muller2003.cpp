@@ -8,7 +8,7 @@
 #include <algorithm>
 
 #include "effects/effect.h"
-#include "passes/neighbor_loop.h"
+#include "grid/cell_gather.h"
 
 namespace sph {
 namespace {
@@ -28,25 +28,24 @@ class ViscosityMuller2003 final : public Effect {
   void run(const EffectContext& inCtx) const {
     const FluidView& v = inCtx.view;
     const ViscosityLaplacian lap(inCtx.h);
-    const float h2 = inCtx.h * inCtx.h;
     const float nu = m_nu;
     inCtx.pool.parallelFor(v.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-      RunCache cache(inCtx.grid);
-      for (uint32_t i = inBegin; i < inEnd; ++i) {
-        const NeighborRuns& runs = cache.runsAt(v.x[i], v.y[i], v.z[i]);
-        const F vxi(v.vx[i]), vyi(v.vy[i]), vzi(v.vz[i]);
-        F sx(0.0f), sy(0.0f), sz(0.0f);
-        forEachNeighborChunk<F>(runs, v.x, v.y, v.z, v.x[i], v.y[i], v.z[i], h2,
-                                [&](uint32_t inJ, auto inMask, F, F, F, F inR2) {
-                                  const F vol = simd::load<F>(v.vol + inJ);
-                                  const F k = simd::select(inMask, vol * lap.lap(simd::sqrt(inR2)), F(0.0f));
-                                  sx = simd::fma(k, simd::load<F>(v.vx + inJ) - vxi, sx);
-                                  sy = simd::fma(k, simd::load<F>(v.vy + inJ) - vyi, sy);
-                                  sz = simd::fma(k, simd::load<F>(v.vz + inJ) - vzi, sz);
-                                });
-        v.ax[i] += nu * simd::reduceAdd(sx);
-        v.ay[i] += nu * simd::reduceAdd(sy);
-        v.az[i] += nu * simd::reduceAdd(sz);
+      CellGather<F, 4> gather(inCtx.grid, v.x, v.y, v.z, {v.vol, v.vx, v.vy, v.vz});
+      for (uint32_t i = inBegin; i < inEnd;) {
+        const uint32_t groupEnd = gather.gather(i, inEnd);
+        for (; i < groupEnd; ++i) {
+          const F vxi(v.vx[i]), vyi(v.vy[i]), vzi(v.vz[i]);
+          F sx(0.0f), sy(0.0f), sz(0.0f);
+          gather.forEachChunk(v.x[i], v.y[i], v.z[i], [&](uint32_t inK, auto inMask, F, F, F, F inR2) {
+            const F k = simd::select(inMask, simd::load<F>(gather.col(0) + inK) * lap.lap(simd::sqrt(inR2)), F(0.0f));
+            sx = simd::fma(k, simd::load<F>(gather.col(1) + inK) - vxi, sx);
+            sy = simd::fma(k, simd::load<F>(gather.col(2) + inK) - vyi, sy);
+            sz = simd::fma(k, simd::load<F>(gather.col(3) + inK) - vzi, sz);
+          });
+          v.ax[i] += nu * simd::reduceAdd(sx);
+          v.ay[i] += nu * simd::reduceAdd(sy);
+          v.az[i] += nu * simd::reduceAdd(sz);
+        }
       }
     });
   }

@@ -87,6 +87,8 @@ class RunCache {
     }
     return m_runs;
   }
+  /// Whether (x, y, z) lies in the cell of the last runsAt() call (so it shares those runs).
+  bool sameCell(float inX, float inY, float inZ) const { return m_valid && m_grid.cellOf(inX, inY, inZ) == m_cell; }
 
  private:
   const CellGrid& m_grid;

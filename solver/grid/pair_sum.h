@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "core/parallel.h"
+#include "grid/cell_gather.h"
 #include "grid/cell_grid.h"
 #include "simd/wide.h"
 
@@ -48,6 +49,30 @@ void pairSum(const TaskPool& inPool, const CellGrid& inGrid, const float* inX, c
       }
       outP.sum[i] = simd::reduceAdd(sum);
       outP.count[i] = static_cast<uint32_t>(simd::reduceAdd(count));
+    }
+  });
+}
+
+/// The same sums through CellGather: candidates filtered and packed once per cell.
+template <class F>
+void pairSumGathered(const TaskPool& inPool, const CellGrid& inGrid, const float* inX, const float* inY,
+                     const float* inZ, uint32_t inCount, PairSumOut outP) {
+  const float h2 = inGrid.radius() * inGrid.radius();
+  inPool.parallelFor(inCount, 2048, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    CellGather<F, 0> gather(inGrid, inX, inY, inZ, {});
+    const F h2w(h2);
+    for (uint32_t i = inBegin; i < inEnd;) {
+      const uint32_t groupEnd = gather.gather(i, inEnd);
+      for (; i < groupEnd; ++i) {
+        F sum(0.0f), count(0.0f);
+        gather.forEachChunk(inX[i], inY[i], inZ[i], [&](uint32_t, auto inMask, F, F, F, F inR2) {
+          const F w = h2w - inR2;
+          sum += simd::select(inMask, w * w * w, F(0.0f));
+          count += simd::select(inMask, F(1.0f), F(0.0f));
+        });
+        outP.sum[i] = simd::reduceAdd(sum);
+        outP.count[i] = static_cast<uint32_t>(simd::reduceAdd(count));
+      }
     }
   });
 }

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "passes/neighbor_loop.h"
+#include "grid/cell_gather.h"
 
 namespace sph {
 namespace {
@@ -44,23 +44,27 @@ inline float wallTerm(const WallSet& inWalls, float inX, float inY, float inZ, V
 template <class F, class K>
 void computeDensity(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const WallSet& inWalls,
                     const FluidView& ioV) {
-  const float h2 = inGrid.radius() * inGrid.radius();
+  auto finish = [&](uint32_t inI, F inSum) {
+    Vec3 grad;
+    const float phi = wallTerm(inWalls, ioV.x[inI], ioV.y[inI], ioV.z[inI], grad);
+    ioV.rho[inI] = simd::reduceAdd(inSum) + inWalls.rho0 * phi;
+    ioV.wgx[inI] = grad.x;
+    ioV.wgy[inI] = grad.y;
+    ioV.wgz[inI] = grad.z;
+  };
   inPool.parallelFor(ioV.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-    RunCache cache(inGrid);
-    for (uint32_t i = inBegin; i < inEnd; ++i) {
-      const NeighborRuns& runs = cache.runsAt(ioV.x[i], ioV.y[i], ioV.z[i]);
-      F sum(0.0f);
-      forEachNeighborChunk<F>(runs, ioV.x, ioV.y, ioV.z, ioV.x[i], ioV.y[i], ioV.z[i], h2,
-                              [&](uint32_t inJ, auto inMask, F, F, F, F inR2) {
-                                const F w = inKernel.w(simd::sqrt(inR2));
-                                sum = simd::fma(simd::select(inMask, simd::load<F>(ioV.m + inJ), F(0.0f)), w, sum);
-                              });
-      Vec3 grad;
-      const float phi = wallTerm(inWalls, ioV.x[i], ioV.y[i], ioV.z[i], grad);
-      ioV.rho[i] = simd::reduceAdd(sum) + inWalls.rho0 * phi;
-      ioV.wgx[i] = grad.x;
-      ioV.wgy[i] = grad.y;
-      ioV.wgz[i] = grad.z;
+    CellGather<F, 1> gather(inGrid, ioV.x, ioV.y, ioV.z, {ioV.m});
+    for (uint32_t i = inBegin; i < inEnd;) {
+      const uint32_t groupEnd = gather.gather(i, inEnd);
+      const float* m = gather.col(0);
+      for (; i < groupEnd; ++i) {
+        F sum(0.0f);
+        gather.forEachChunk(ioV.x[i], ioV.y[i], ioV.z[i], [&](uint32_t inK, auto inMask, F, F, F, F inR2) {
+          const F w = inKernel.w(simd::sqrt(inR2));
+          sum = simd::fma(simd::select(inMask, simd::load<F>(m + inK), F(0.0f)), w, sum);
+        });
+        finish(i, sum);
+      }
     }
   });
 }
@@ -85,42 +89,52 @@ void computePressureTait(const TaskPool& inPool, const FluidView& ioV, float inR
 template <class F, class K, bool kViscous>
 void pressureAccImpl(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const WallSet& inWalls,
                      Vec3 inGravity, float inNu, const FluidView& ioV) {
-  const float h2 = inGrid.radius() * inGrid.radius();
   const ViscosityLaplacian lap(inGrid.radius());
+  constexpr int kCols = kViscous ? 6 : 2;
+  std::array<const float*, kCols> cols;
+  cols[0] = ioV.m;
+  cols[1] = ioV.pOverRho2;
+  if constexpr (kViscous) {
+    cols[2] = ioV.vol;
+    cols[3] = ioV.vx;
+    cols[4] = ioV.vy;
+    cols[5] = ioV.vz;
+  }
   inPool.parallelFor(ioV.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-    RunCache cache(inGrid);
-    for (uint32_t i = inBegin; i < inEnd; ++i) {
-      const NeighborRuns& runs = cache.runsAt(ioV.x[i], ioV.y[i], ioV.z[i]);
-      const F pri(ioV.pOverRho2[i]);
-      const F vxi(ioV.vx[i]), vyi(ioV.vy[i]), vzi(ioV.vz[i]);
-      F ax(0.0f), ay(0.0f), az(0.0f), sx(0.0f), sy(0.0f), sz(0.0f);
-      forEachNeighborChunk<F>(runs, ioV.x, ioV.y, ioV.z, ioV.x[i], ioV.y[i], ioV.z[i], h2,
-                              [&](uint32_t inJ, auto inMask, F inDx, F inDy, F inDz, F inR2) {
-                                // Symmetric form: the pair force is equal and opposite (momentum-conserving).
-                                const F r = simd::sqrt(inR2);
-                                const F g = inKernel.gradScale(r);
-                                // s = -m_j (p_i/rho_i^2 + p_j/rho_j^2) dW/dr / r, so a += s * x_ij.
-                                const F s = simd::select(
-                                    inMask, simd::load<F>(ioV.m + inJ) * (pri + simd::load<F>(ioV.pOverRho2 + inJ)) * -g,
-                                    F(0.0f));
-                                ax = simd::fma(s, inDx, ax);
-                                ay = simd::fma(s, inDy, ay);
-                                az = simd::fma(s, inDz, az);
-                                if constexpr (kViscous) {
-                                  const F k = simd::select(inMask, simd::load<F>(ioV.vol + inJ) * lap.lap(r), F(0.0f));
-                                  sx = simd::fma(k, simd::load<F>(ioV.vx + inJ) - vxi, sx);
-                                  sy = simd::fma(k, simd::load<F>(ioV.vy + inJ) - vyi, sy);
-                                  sz = simd::fma(k, simd::load<F>(ioV.vz + inJ) - vzi, sz);
-                                }
-                              });
-      const float wall = -inWalls.rho0 * ioV.pOverRho2[i];
-      ioV.ax[i] = inGravity.x + simd::reduceAdd(ax) + wall * ioV.wgx[i];
-      ioV.ay[i] = inGravity.y + simd::reduceAdd(ay) + wall * ioV.wgy[i];
-      ioV.az[i] = inGravity.z + simd::reduceAdd(az) + wall * ioV.wgz[i];
-      if constexpr (kViscous) {
-        ioV.ax[i] += inNu * simd::reduceAdd(sx);
-        ioV.ay[i] += inNu * simd::reduceAdd(sy);
-        ioV.az[i] += inNu * simd::reduceAdd(sz);
+    CellGather<F, kCols> gather(inGrid, ioV.x, ioV.y, ioV.z, cols);
+    for (uint32_t i = inBegin; i < inEnd;) {
+      const uint32_t groupEnd = gather.gather(i, inEnd);
+      const float* m = gather.col(0);
+      const float* pr = gather.col(1);
+      for (; i < groupEnd; ++i) {
+        const F pri(ioV.pOverRho2[i]);
+        const F vxi(ioV.vx[i]), vyi(ioV.vy[i]), vzi(ioV.vz[i]);
+        F ax(0.0f), ay(0.0f), az(0.0f), sx(0.0f), sy(0.0f), sz(0.0f);
+        gather.forEachChunk(ioV.x[i], ioV.y[i], ioV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
+          // Symmetric form: the pair force is equal and opposite (momentum-conserving).
+          // s = -m_j (p_i/rho_i^2 + p_j/rho_j^2) dW/dr / r, so a += s * x_ij.
+          const F r = simd::sqrt(inR2);
+          const F g = inKernel.gradScale(r);
+          const F s = simd::select(inMask, simd::load<F>(m + inK) * (pri + simd::load<F>(pr + inK)) * -g, F(0.0f));
+          ax = simd::fma(s, inDx, ax);
+          ay = simd::fma(s, inDy, ay);
+          az = simd::fma(s, inDz, az);
+          if constexpr (kViscous) {
+            const F k = simd::select(inMask, simd::load<F>(gather.col(2) + inK) * lap.lap(r), F(0.0f));
+            sx = simd::fma(k, simd::load<F>(gather.col(3) + inK) - vxi, sx);
+            sy = simd::fma(k, simd::load<F>(gather.col(4) + inK) - vyi, sy);
+            sz = simd::fma(k, simd::load<F>(gather.col(5) + inK) - vzi, sz);
+          }
+        });
+        const float wall = -inWalls.rho0 * ioV.pOverRho2[i];
+        ioV.ax[i] = inGravity.x + simd::reduceAdd(ax) + wall * ioV.wgx[i];
+        ioV.ay[i] = inGravity.y + simd::reduceAdd(ay) + wall * ioV.wgy[i];
+        ioV.az[i] = inGravity.z + simd::reduceAdd(az) + wall * ioV.wgz[i];
+        if constexpr (kViscous) {
+          ioV.ax[i] += inNu * simd::reduceAdd(sx);
+          ioV.ay[i] += inNu * simd::reduceAdd(sy);
+          ioV.az[i] += inNu * simd::reduceAdd(sz);
+        }
       }
     }
   });

@@ -70,6 +70,12 @@ inline bool any(Mask1 inM) { return inM.v; }
 inline int countTrue(Mask1 inM) { return inM.v ? 1 : 0; }
 /// Lanes [0, inCount) set: the tail mask of a run (inCount >= width means all lanes).
 inline Mask1 firstLanes(int inCount, Float1) { return {inCount > 0}; }
+/// Writes the lanes of v selected by m contiguously from outP (which must have room for W floats: the
+/// unselected tail is garbage) and returns how many were selected.
+inline int compressStore(float* outP, Mask1 inM, Float1 inV) {
+  *outP = inV.v;
+  return inM.v ? 1 : 0;
+}
 
 #if !defined(SPH_SIMD_SCALAR)
 using FloatX = xsimd::batch<float>;
@@ -105,6 +111,46 @@ inline bool any(MaskX inM) { return xsimd::any(inM); }
 inline int countTrue(MaskX inM) { return static_cast<int>(xsimd::hadd(xsimd::select(inM, FloatX(1.0f), FloatX(0.0f)))); }
 inline MaskX firstLanes(int inCount, FloatX) {
   return FloatX::load_aligned(kLaneIndex) < FloatX(static_cast<float>(inCount));
+}
+
+#if !defined(__AVX512F__) && defined(__AVX2__)
+/// For each 8-bit mask, the indices of its set lanes packed low (one byte each): AVX2 compress by permute.
+inline constexpr auto kCompressLut8 = [] {
+  struct Table {
+    uint64_t v[256];
+  } t{};
+  for (int m = 0; m < 256; ++m) {
+    uint64_t packed = 0;
+    int k = 0;
+    for (int lane = 0; lane < 8; ++lane)
+      if (m & (1 << lane)) packed |= uint64_t(lane) << (8 * k++);
+    t.v[m] = packed;
+  }
+  return t;
+}();
+#endif
+
+inline int compressStore(float* outP, MaskX inM, FloatX inV) {
+#if defined(__AVX512F__)
+  // Compress in a register, then a plain store: Zen 4 microcodes the memory form of vcompressps.
+  const __mmask16 k = inM;
+  _mm512_storeu_ps(outP, _mm512_maskz_compress_ps(k, inV));
+  return __builtin_popcount(k);
+#elif defined(__AVX2__)
+  const int bits = _mm256_movemask_ps(inM);
+  const __m256i idx = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(kCompressLut8.v[bits])));
+  _mm256_storeu_ps(outP, _mm256_permutevar8x32_ps(inV, idx));
+  return __builtin_popcount(bits);
+#else
+  alignas(64) float lanes[Traits<FloatX>::kWidth];
+  alignas(64) float keep[Traits<FloatX>::kWidth];
+  inV.store_aligned(lanes);
+  select(inM, FloatX(1.0f), FloatX(0.0f)).store_aligned(keep);
+  int n = 0;
+  for (int i = 0; i < Traits<FloatX>::kWidth; ++i)
+    if (keep[i] != 0.0f) outP[n++] = lanes[i];
+  return n;
+#endif
 }
 
 using FloatW = FloatX;
