@@ -95,9 +95,16 @@ TEST(Wcsph, TwoParticlesAtExactlyTheSamePosition) {
   expectSane(*w, 2, budget);
 }
 
-TEST(Wcsph, BlockDroppedOntoAPlaneInATank) {
+TEST(Wcsph, BlockDroppedOntoASphereAndAPlaneInATank) {
   SceneDesc scene = test::blockScene({-0.1f, -0.1f, 0.4f}, {0.1f, 0.1f, 0.6f}, 0.02f);
   scene.colliders.push_back(test::openBox({-0.4f, -0.4f, 0}, {0.4f, 0.4f, 1.0f}, 0.04f));
+  scene.colliders.push_back(test::ground(0.05f));  // a raised floor inside the tank
+  ColliderDesc ball;
+  ball.type = ColliderType::Sphere;
+  ball.center = {0.03f, 0.0f, 0.2f};
+  ball.radius = 0.1f;
+  ball.restitution = 0.2f;
+  scene.colliders.push_back(ball);
   scene.effects.push_back({"viscosity", {{"nu", 0.005f}}});
   auto w = make(scene);
   const uint32_t n = w->particles().size();
