@@ -17,6 +17,8 @@ set(SPH_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list, empty for no
 option(SPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 # Google Benchmark binaries in bench/; cheap to build, needed by CI's benchmark smoke.
 option(SPH_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+# The OpenGL renderer, viewer and headless frame writer (GLFW, EGL, glad); off for a solver-only build.
+option(SPH_BUILD_RENDER "Build render/ (OpenGL 4.5 viewer and headless frames)" ON)
 # Command-line tools (the headless runner, scene checker); the main job needs them.
 option(SPH_BUILD_TOOLS "Build the command-line tools" ON)
 # Per-stage timers in the step (a few clock reads per step); off removes even those.
@@ -74,6 +76,9 @@ if(SPH_SANITIZE)
 endif()
 
 add_subdirectory(solver)
+if(SPH_BUILD_RENDER)
+  add_subdirectory(render)
+endif()
 if(SPH_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()

@@ -12,6 +12,8 @@ add_library(sph_solver STATIC
   effects/xsph.cpp
   io/scene_loader.cpp
   io/frame_writer.cpp
+  io/stl_loader.cpp
+  io/triangle_mesh.cpp
   world.cpp
   step.cpp
 )

@@ -1,0 +1,29 @@
+// Program: compiles and links a vertex + fragment shader pair; errors carry the driver's log.
+#pragma once
+
+#include <glad/gl.h>
+
+#include "core/result.h"
+
+namespace sph::gl {
+
+/// Owns a linked GL program.
+class Program {
+ public:
+  static Result<Program> create(const char* inName, const char* inVertex, const char* inFragment);
+  Program() = default;
+  Program(Program&& ioOther) noexcept : m_id(ioOther.m_id) { ioOther.m_id = 0; }
+  Program& operator=(Program&& ioOther) noexcept {
+    std::swap(m_id, ioOther.m_id);
+    return *this;
+  }
+  ~Program() {
+    if (m_id != 0) glDeleteProgram(m_id);
+  }
+  GLuint id() const { return m_id; }
+
+ private:
+  GLuint m_id = 0;
+};
+
+}  // namespace sph::gl

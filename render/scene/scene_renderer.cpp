@@ -1,0 +1,75 @@
+// One frame: clear, opaque colliders, particles, translucent walls, text.
+#include "scene/scene_renderer.h"
+
+#include <algorithm>
+
+#include "scene/collider_meshes.h"
+
+namespace sph::gl {
+
+Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(const World& inWorld, int inIcoLevel) {
+  std::unique_ptr<SceneRenderer> r(new SceneRenderer());
+  auto spheres = SphereRenderer::create(inIcoLevel);
+  if (!spheres) return spheres.errors();
+  auto meshes = MeshRenderer::create();
+  if (!meshes) return meshes.errors();
+  auto text = TextOverlay::create();
+  if (!text) return text.errors();
+  r->m_spheres = std::move(spheres.value());
+  r->m_meshes = std::move(meshes.value());
+  r->m_text = std::move(text.value());
+
+  // Bounds of the fluid and the finite colliders frame the camera and size the planes.
+  Vec3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
+  auto grow = [&](Vec3 a, Vec3 b) {
+    lo = {std::min(lo.x, a.x), std::min(lo.y, a.y), std::min(lo.z, a.z)};
+    hi = {std::max(hi.x, b.x), std::max(hi.y, b.y), std::max(hi.z, b.z)};
+  };
+  for (const BlockDesc& b : inWorld.scene().blocks) grow(b.min, b.max);
+  for (const Primitive& p : inWorld.primitives()) {
+    if (p.kind == Primitive::Kind::OpenBox) grow(p.a, p.b);
+    if (p.kind == Primitive::Kind::Ball) grow(p.a - Vec3{p.r, p.r, p.r}, p.a + Vec3{p.r, p.r, p.r});
+  }
+  if (lo.x > hi.x) lo = {-1, -1, -1}, hi = {1, 1, 1};
+  r->m_camera.frame({lo.x, lo.y, lo.z}, {hi.x, hi.y, hi.z});
+  const float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  const auto meshesOfColliders = colliderMeshes(inWorld.primitives(), extent);
+  for (std::size_t k = 0; k < meshesOfColliders.size(); ++k) {
+    const Primitive& p = inWorld.primitives()[k];
+    // Walls translucent (the fluid inside stays visible), solids opaque.
+    const glm::vec4 colour = p.kind == Primitive::Kind::OpenBox ? glm::vec4(0.75f, 0.85f, 0.95f, 0.22f)
+                             : p.kind == Primitive::Kind::Ball  ? glm::vec4(0.85f, 0.55f, 0.35f, 1.0f)
+                                                                : glm::vec4(0.45f, 0.45f, 0.48f, 1.0f);
+    r->m_meshes->add(meshesOfColliders[k], colour);
+  }
+  return r;
+}
+
+void SceneRenderer::render(const Context& inCtx, const OrbitCamera& inCamera, const ParticleStore& inParticles,
+                           float inParticleRadius, const ViewOptions& inOptions, const std::string& inText) {
+  const MappedRing::Region region = m_spheres->acquire(inParticles.size());
+  const glm::vec2 range = SphereRenderer::writeInstances(m_pool, inParticles, inOptions.colour, region.bytes);
+  renderRegion(inCtx, inCamera, region, inParticles.size(), range, inParticleRadius, inOptions, inText);
+}
+
+void SceneRenderer::renderRegion(const Context& inCtx, const OrbitCamera& inCamera, const MappedRing::Region& inRegion,
+                                 uint32_t inCount, glm::vec2 inRange, float inParticleRadius,
+                                 const ViewOptions& inOptions, const std::string& inText) {
+  const int w = inCtx.width(), h = inCtx.height();
+  glBindFramebuffer(GL_FRAMEBUFFER, inCtx.framebuffer());
+  glViewport(0, 0, w, h);
+  const float clear[4] = {inOptions.background.r, inOptions.background.g, inOptions.background.b, 1.0f};
+  glClearNamedFramebufferfv(inCtx.framebuffer(), GL_COLOR, 0, clear);
+  const float depth = 1.0f;
+  glClearNamedFramebufferfv(inCtx.framebuffer(), GL_DEPTH, 0, &depth);
+  glEnable(GL_DEPTH_TEST);
+  glEnable(GL_MULTISAMPLE);
+  const glm::mat4 view = inCamera.view(), proj = inCamera.projection(float(w) / float(std::max(h, 1)));
+  SphereFrame frame{view, proj, inParticleRadius, inOptions.fixedRange ? inOptions.range : inRange, inOptions.mode};
+  if (frame.range.y <= frame.range.x) frame.range.y = frame.range.x + 1e-3f;
+  m_spheres->draw(frame, inRegion, inCount);
+  m_meshes->draw(view, proj);
+  if (!inText.empty()) m_text->draw(inText, 10.0f, 10.0f, 2.0f, w, h);
+}
+
+}  // namespace sph::gl

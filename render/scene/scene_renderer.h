@@ -1,0 +1,51 @@
+// SceneRenderer: everything one frame of a simulation shows: the colliders (translucent walls, opaque
+// spheres and planes), the particles as spheres from the ring, and a text readout. Used by the viewer,
+// the headless frame writer, the tests and the benchmarks alike.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "gl/gl_context.h"
+#include "mesh/mesh_renderer.h"
+#include "scene/camera.h"
+#include "scene/text_overlay.h"
+#include "spheres/sphere_renderer.h"
+#include "sph/world.h"
+
+namespace sph::gl {
+
+/// Per-frame drawing options.
+struct ViewOptions {
+  SphereMode mode = SphereMode::Impostor;
+  ColourBy colour = ColourBy::Speed;
+  bool fixedRange = false;      ///< use range instead of the frame's min/max
+  glm::vec2 range{0.0f, 3.0f};
+  glm::vec3 background{0.11f, 0.12f, 0.14f};
+};
+
+/// Draws simulation frames.
+class SceneRenderer {
+ public:
+  static Result<std::unique_ptr<SceneRenderer>> create(const World& inWorld, int inIcoLevel = 2);
+  /// Clears inFbo, draws colliders and particles (written from the store into the ring now) and inText.
+  void render(const Context& inCtx, const OrbitCamera& inCamera, const ParticleStore& inParticles,
+              float inParticleRadius, const ViewOptions& inOptions, const std::string& inText);
+  /// Same, but the particles are already in a ring region (the viewer's simulation thread wrote them).
+  void renderRegion(const Context& inCtx, const OrbitCamera& inCamera, const MappedRing::Region& inRegion,
+                    uint32_t inCount, glm::vec2 inRange, float inParticleRadius, const ViewOptions& inOptions,
+                    const std::string& inText);
+  SphereRenderer& spheres() { return *m_spheres; }
+  /// A camera that frames the scene's blocks and colliders.
+  OrbitCamera defaultCamera() const { return m_camera; }
+
+ private:
+  SceneRenderer() = default;
+  std::unique_ptr<SphereRenderer> m_spheres;
+  std::unique_ptr<MeshRenderer> m_meshes;
+  std::unique_ptr<TextOverlay> m_text;
+  TaskPool m_pool{2};
+  OrbitCamera m_camera;
+};
+
+}  // namespace sph::gl
