@@ -15,6 +15,7 @@ add_executable(sph_tests
   wcsph_test.cpp
   scene_loader_test.cpp
   effects_test.cpp
+  stl_loader_test.cpp
 )
 target_link_libraries(sph_tests PRIVATE sph_solver GTest::gtest GTest::gtest_main)
 target_compile_definitions(sph_tests PRIVATE SPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -39,3 +40,20 @@ set_tests_properties(cli.check_good_scene PROPERTIES LABELS fast PASS_REGULAR_EX
 add_test(NAME cli.run_short COMMAND teapour run ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_tank.json
          --duration 0.05 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_run)
 set_tests_properties(cli.run_short PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "ms per step: sort")
+
+# GL tests: real rendering on Mesa, headless EGL and a GLFW window under Xvfb (tools/test.sh runs ctest
+# under xvfb-run; without a display the window test fails, it never skips).
+if(SPH_BUILD_RENDER)
+  add_executable(sph_render_tests render_test.cpp test_scenes.h)
+  target_link_libraries(sph_render_tests PRIVATE sph_render GTest::gtest GTest::gtest_main)
+  gtest_discover_tests(sph_render_tests PROPERTIES LABELS "gl" DISCOVERY_TIMEOUT 60)
+  # The two programs end to end: headless frames (EGL) and the viewer in a window (needs the X server).
+  add_test(NAME gl.render_frames COMMAND teapour_render ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_tank.json
+           --duration 0.2 --fps 10 --width 160 --height 120 --no-mp4 --out ${CMAKE_CURRENT_BINARY_DIR}/gl_frames)
+  set_tests_properties(gl.render_frames PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "GL errors: 0")
+  add_test(NAME gl.viewer_window COMMAND teapour_view ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_tank.json
+           --quit-after 2 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/viewer.png)
+  set_tests_properties(gl.viewer_window PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "viewer.png")
+  add_test(NAME gl.render_bad_option COMMAND teapour_render ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --width 3)
+  set_tests_properties(gl.render_bad_option PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "--width needs an integer from 16 to 8192")
+endif()

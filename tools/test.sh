@@ -3,7 +3,8 @@
 #   1. install missing Debian packages   2. Release build + every test (ctest)
 #   3. ASan + UBSan build + every test   4. benchmark smoke: every benchmark for a few iterations,
 #                                           table printed, JSON kept in build/bench-smoke/
-# Exits non-zero if any stage fails; each stage's closing summary is printed.
+# Exits non-zero if any stage fails; each stage's closing summary is printed. The GL tests render for real
+# on Mesa: headless ones through EGL, window ones under the Xvfb server that xvfb-run starts here.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc 2>/dev/null || echo 2)
@@ -14,12 +15,17 @@ stage "setup" && tools/setup.sh || exit 1
 
 stage "release build + tests"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null && cmake --build build -j"$jobs" || exit 1
-(cd build && ctest --output-on-failure -j"$jobs") || status=1
+xvfb=(xvfb-run -a -s "-screen 0 1280x1024x24")
+(cd build && "${xvfb[@]}" ctest --output-on-failure -j"$jobs") || status=1
 
 stage "AddressSanitizer + UndefinedBehaviorSanitizer build + tests"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPH_SANITIZE=address,undefined \
   -DSPH_BUILD_BENCH=OFF >/dev/null && cmake --build build-asan -j"$jobs" || exit 1
-(cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j"$jobs") || status=1
+# Leak checking is on for everything but the GL tests: Mesa unloads its driver (eglTerminate) before
+# LeakSanitizer's exit-time scan, so the driver's last allocations show up unattributable. The GL tests
+# still run under ASan and UBSan (every memory error is caught), only the exit-time leak scan is off.
+(cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j"$jobs" -LE gl) || status=1
+(cd build-asan && ASAN_OPTIONS=detect_leaks=0 "${xvfb[@]}" ctest --output-on-failure -j"$jobs" -L gl) || status=1
 
 stage "benchmark smoke (a few iterations each; Mesa/2-core figures, not the PROFILING.md protocol)"
 mkdir -p build/bench-smoke

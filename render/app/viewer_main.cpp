@@ -92,7 +92,7 @@ struct Input {
 int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
-    std::fputs("usage: teapour_view <scene.json> [--threads N] [--debug]\n"
+    std::fputs("usage: teapour_view <scene.json> [--threads N] [--debug] [--quit-after SECONDS [--screenshot PNG]]\n"
                "mouse: left drag orbit, right drag or shift+left pan, wheel zoom\n"
                "keys: space pause, N single frame, R reset, M sphere mode, C colouring, S screenshot, Esc quit\n",
                argc < 2 ? stderr : stdout);
@@ -100,13 +100,21 @@ int main(int argc, char** argv) {
   }
   int threads = 0;
   bool debug = false;
+  double quitAfter = -1;
+  std::string finalShot;
   for (int a = 2; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--threads") && a + 1 < argc) {
       threads = std::atoi(argv[++a]);
     } else if (!std::strcmp(argv[a], "--debug")) {
       debug = true;
+    } else if (!std::strcmp(argv[a], "--quit-after") && a + 1 < argc) {
+      quitAfter = std::atof(argv[++a]);  // wall seconds; for scripted runs and tests
+    } else if (!std::strcmp(argv[a], "--screenshot") && a + 1 < argc) {
+      finalShot = argv[++a];
     } else {
-      std::fprintf(stderr, "teapour_view: unknown option '%s' (valid: --threads N, --debug)\n", argv[a]);
+      std::fprintf(stderr,
+                   "teapour_view: unknown option '%s' (valid: --threads N, --debug, --quit-after S, --screenshot PNG)\n",
+                   argv[a]);
       return 2;
     }
   }
@@ -184,8 +192,7 @@ int main(int argc, char** argv) {
   int frames = 0, shots = 0;
   double fps = 0;
   auto fpsStart = Clock::now();
-  // Size the ring once for the scene (no emitters yet); the first acquire allocates it.
-  renderer.value()->spheres().ring();  // (no-op accessor; the ring exists after the first acquire below)
+  const auto runStart = Clock::now();
   while (!glfwWindowShouldClose(win)) {
     glfwPollEvents();
     ctx.value()->updateSize();
@@ -235,6 +242,14 @@ int main(int argc, char** argv) {
       auto ok = sph::gl::writePng(name, sph::gl::readFramebuffer(0, ctx.value()->width(), ctx.value()->height()));
       std::printf("%s\n", ok ? name : ok.message().c_str());
     }
+    const bool last = quitAfter > 0 && std::chrono::duration<double>(Clock::now() - runStart).count() > quitAfter;
+    if (last) {
+      if (!finalShot.empty()) {
+        auto ok = sph::gl::writePng(finalShot, sph::gl::readFramebuffer(0, ctx.value()->width(), ctx.value()->height()));
+        std::printf("%s\n", ok ? finalShot.c_str() : ok.message().c_str());
+      }
+      glfwSetWindowShouldClose(win, GLFW_TRUE);
+    }
     ctx.value()->present();
     ++frames;
     const double dt = std::chrono::duration<double>(Clock::now() - fpsStart).count();
@@ -246,5 +261,7 @@ int main(int argc, char** argv) {
     shared.wake.notify_all();
   }
   sim.join();
-  return 0;
+  const int errors = ctx.value()->errorCount();
+  if (errors > 0) std::fprintf(stderr, "teapour_view: %d GL errors\n", errors);
+  return errors == 0 ? 0 : 1;
 }

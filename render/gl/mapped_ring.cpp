@@ -45,6 +45,10 @@ MappedRing::Region MappedRing::acquire() {
         r = glClientWaitSync(f, GL_SYNC_FLUSH_COMMANDS_BIT, 1'000'000);
       } while (r == GL_TIMEOUT_EXPIRED);
     }
+    // The invariant the tests check: at hand-out the fence has signalled.
+    GLint status = GL_UNSIGNALED;
+    glGetSynciv(f, GL_SYNC_STATUS, 1, nullptr, &status);
+    if (status != GL_SIGNALED) ++m_unsignalled;
     glDeleteSync(f);
     m_fences[k] = nullptr;
   }

@@ -43,6 +43,8 @@ class MappedRing {
   uint64_t waits() const { return m_waits; }
   /// Whether region k is free now (no fence, or its fence has signalled). Test hook; does not wait.
   bool isFree(int inRegion) const;
+  /// Regions handed out whose fence was checked and found unsignalled at hand-out (must stay 0).
+  uint64_t unsignalledHandouts() const { return m_unsignalled; }
 
  private:
   GLuint m_buffer = 0;
@@ -51,6 +53,7 @@ class MappedRing {
   std::vector<GLsync> m_fences;
   int m_next = 0;
   uint64_t m_waits = 0;
+  uint64_t m_unsignalled = 0;
 };
 
 }  // namespace sph::gl

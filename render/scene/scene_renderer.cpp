@@ -37,7 +37,7 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(const World& inWorl
   for (std::size_t k = 0; k < meshesOfColliders.size(); ++k) {
     const Primitive& p = inWorld.primitives()[k];
     // Walls translucent (the fluid inside stays visible), solids opaque.
-    const glm::vec4 colour = p.kind == Primitive::Kind::OpenBox ? glm::vec4(0.75f, 0.85f, 0.95f, 0.22f)
+    const glm::vec4 colour = p.kind == Primitive::Kind::OpenBox ? glm::vec4(0.75f, 0.85f, 0.95f, 0.14f)
                              : p.kind == Primitive::Kind::Ball  ? glm::vec4(0.85f, 0.55f, 0.35f, 1.0f)
                                                                 : glm::vec4(0.45f, 0.45f, 0.48f, 1.0f);
     r->m_meshes->add(meshesOfColliders[k], colour);
