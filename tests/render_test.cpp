@@ -118,6 +118,34 @@ TEST(RenderEgl, RingNeverHandsOutARegionTheGpuStillReads) {
   std::printf("ring waits over 12 frames of 125k impostors: %llu\n", static_cast<unsigned long long>(ring.waits()));
 }
 
+TEST(RenderEgl, StlMeshIsDrawnWithSmoothShading) {
+  auto ctx = Context::createHeadless(kW, kH, false);
+  ASSERT_TRUE(ctx.ok()) << ctx.message();
+  auto world = smallWorld();
+  auto renderer = SceneRenderer::create(*world);
+  ASSERT_TRUE(renderer.ok());
+  ViewOptions view;
+  OrbitCamera cam;
+  cam.target = {0.5f, 0.5f, 0.5f};
+  cam.distance = 4.0f;
+  auto coverage = [&] {
+    ParticleStore none;
+    renderer.value()->render(*ctx.value(), cam, none, 0.01f, view, "");
+    const Image img = readFramebuffer(ctx.value()->framebuffer(), kW, kH);
+    int fg = 0;
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x) fg += isBackground(img, x, y, view) ? 0 : 1;
+    return fg;
+  };
+  const int before = coverage();
+  EXPECT_FALSE(renderer.value()->addStl(std::string(SPH_TEST_DATA_DIR) + "/stl/missing.stl").ok());
+  ASSERT_TRUE(renderer.value()->addStl(std::string(SPH_TEST_DATA_DIR) + "/stl/good_cube_binary.stl").ok());
+  const int after = coverage();
+  EXPECT_EQ(before, 0) << "an empty scene shows only background";
+  EXPECT_GT(after, kW * kH / 50) << "the unit cube covers a good part of the frame";
+  EXPECT_EQ(ctx.value()->errorCount(), 0);
+}
+
 TEST(RenderXvfb, WindowRendersUnderXvfb) {
   const char* display = std::getenv("DISPLAY");
   ASSERT_TRUE(display != nullptr && display[0] != '\0')

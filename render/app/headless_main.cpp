@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "capture/frame_capture.h"
 #include "io/scene_loader.h"
@@ -21,9 +22,10 @@ namespace {
 constexpr const char* kUsage =
     "usage: teapour_render <scene.json> [--out DIR] [--width W] [--height H] [--fps F] [--duration S]\n"
     "                      [--mode impostor|icosphere] [--colour speed|density|pressure] [--threads N]\n"
-    "                      [--no-mp4]\n"
+    "                      [--no-mp4] [--mesh FILE.stl ...]\n"
     "Renders the scene headless (EGL) to DIR/frame_NNNNN.png (default out/<name>_frames) and DIR/<name>.mp4\n"
-    "when ffmpeg is on the PATH. Defaults: 1280x720, the scene's frame rate, impostors coloured by speed.\n";
+    "when ffmpeg is on the PATH. Defaults: 1280x720, the scene's frame rate, impostors coloured by speed.\n"
+    "--mesh draws an STL model (binary or ASCII) in the scene, with smooth normals where vertices weld.\n";
 
 int fail(const std::string& inMsg) {
   std::fprintf(stderr, "teapour_render: %s\n", inMsg.c_str());
@@ -49,6 +51,7 @@ int main(int argc, char** argv) {
   int width = 1280, height = 720, threads = 0;
   double fps = -1, duration = -1;
   bool mp4 = true;
+  std::vector<std::string> meshes;
   sph::gl::ViewOptions view;
   for (int a = 2; a < argc; ++a) {
     const std::string arg = argv[a];
@@ -83,6 +86,9 @@ int main(int argc, char** argv) {
       ++a;
     } else if (arg == "--no-mp4") {
       mp4 = false;
+    } else if (arg == "--mesh") {
+      if (!v) return need("an STL file");
+      meshes.push_back(v), ++a;
     } else {
       return fail("unknown option '" + arg + "' (see teapour_render --help)");
     }
@@ -109,6 +115,8 @@ int main(int argc, char** argv) {
     std::fputs(renderer.message().c_str(), stderr);
     return 1;
   }
+  for (const std::string& m : meshes)
+    if (auto added = renderer.value()->addStl(m); !added) return fail(added.message());
   const sph::SceneDesc& s = world.value()->scene();
   if (outDir.empty()) outDir = "out/" + s.name + "_frames";
   const std::string mp4Path = mp4 && sph::gl::haveFfmpeg() ? outDir + "/" + s.name + ".mp4" : "";
@@ -138,6 +146,7 @@ int main(int argc, char** argv) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf("%d frames in %.1f s (render + readback %.1f ms per frame), GL errors: %d\n", frames + 1, wall,
               renderMs / (frames + 1), errors);
-  std::printf("output: %s/frame_*.png%s\n", outDir.c_str(), mp4Path.empty() ? " (no ffmpeg: no MP4)" : (" and " + mp4Path).c_str());
+  const std::string mp4Note = !mp4 ? " (MP4 off: --no-mp4)" : mp4Path.empty() ? " (ffmpeg not found: no MP4)" : " and " + mp4Path;
+  std::printf("output: %s/frame_*.png%s\n", outDir.c_str(), mp4Note.c_str());
   return errors == 0 ? 0 : 1;
 }

@@ -26,6 +26,9 @@ void APIENTRY debugCallback(GLenum, GLenum inType, GLuint, GLenum inSeverity, GL
 }  // namespace
 
 Result<bool> Context::initGl(bool inDebug) {
+#if !defined(NDEBUG)
+  inDebug = true;  // debug builds always report through KHR_debug
+#endif
   const int version = m_window != nullptr ? gladLoadGL(glfwGetProcAddress)
                                           : gladLoadGL(reinterpret_cast<GLADloadfunc>(eglGetProcAddress));
   if (version == 0) return Errors{"OpenGL: could not load GL 4.5 entry points (is Mesa installed?)"};

@@ -3,6 +3,9 @@
 
 #include <algorithm>
 
+#include <cstdio>
+
+#include "io/stl_loader.h"
 #include "scene/collider_meshes.h"
 
 namespace sph::gl {
@@ -43,6 +46,14 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(const World& inWorl
     r->m_meshes->add(meshesOfColliders[k], colour);
   }
   return r;
+}
+
+Result<bool> SceneRenderer::addStl(const std::string& inPath) {
+  auto stl = loadStl(inPath);
+  if (!stl) return stl.errors();
+  for (const std::string& w : stl.value().warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  m_meshes->add(weld(stl.value().soup), glm::vec4(0.92f, 0.92f, 0.9f, 1.0f));
+  return true;
 }
 
 void SceneRenderer::render(const Context& inCtx, const OrbitCamera& inCamera, const ParticleStore& inParticles,

@@ -36,6 +36,8 @@ class SceneRenderer {
                     uint32_t inCount, glm::vec2 inRange, float inParticleRadius, const ViewOptions& inOptions,
                     const std::string& inText);
   SphereRenderer& spheres() { return *m_spheres; }
+  /// Loads an STL file and draws it (opaque porcelain white) from now on; warnings go to stderr.
+  Result<bool> addStl(const std::string& inPath);
   /// A camera that frames the scene's blocks and colliders.
   OrbitCamera defaultCamera() const { return m_camera; }
 
