@@ -56,7 +56,7 @@ struct Fixture {
     const float* z = store.floats(ParticleStore::kPosZ);
     for (uint32_t i = 0; i < store.size(); ++i) {
       totalPairs += count[i];
-      candidates += cache.runsAt(x[i], y[i], z[i]).candidates();
+      candidates += cache.runsAt(i, x[i], y[i], z[i]).candidates();
     }
     const double n = store.size();
     using benchmark::Counter;

@@ -66,6 +66,11 @@ GridRun gridSearch(const Points& inP, float inH, int inThreads, NeighborMode inM
   out.sets.resize(n);
   for (uint32_t i = 0; i < n; ++i) {
     const NeighborRuns runs = grid.runsFor(grid.cellOf(x[i], y[i], z[i]));
+    if (grid.collisionFree()) {
+      // The key-offset fast path must cover exactly the same candidates as the general merge.
+      const NeighborRuns fast = grid.runsForKey(grid.sortedKeys()[i]);
+      EXPECT_EQ(fast.candidates(), runs.candidates()) << "particle " << i;
+    }
     std::vector<uint32_t>& set = out.sets[id[i]];
     for (int r = 0; r < runs.count; ++r)
       for (uint32_t j = runs.runs[r].begin; j < runs.runs[r].end; ++j)
@@ -171,18 +176,50 @@ TEST(CellGrid, BothKeySchemesAreExercisedAndExact) {
   };
   const Points compact = test::randomPoints(2000, 0.0f, 1.0f, 11);
   EXPECT_TRUE(schemeOf(compact, 0.1f).linear);
+  EXPECT_TRUE(schemeOf(compact, 0.1f).collisionFree);
   Points column;
   std::mt19937 rng(12);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   for (int i = 0; i < 2000; ++i) column.add(0.2f * u(rng), 0.2f * u(rng), 400.0f * u(rng));
   const KeyScheme wrapped = schemeOf(column, 0.1f);
   EXPECT_TRUE(wrapped.linear);
+  EXPECT_FALSE(wrapped.collisionFree);
   EXPECT_GT(4000.0 * 4.0 * 4.0, double(wrapped.mask)) << "the column's box must exceed the table";
   expectExact(column, 0.1f, 0, /*inExpectPairs=*/false);
   Points spread = test::randomPoints(1000, 0.0f, 1.0f, 13);
   for (int i = 0; i < 1000; ++i) spread.add(1e5f * u(rng), -1e5f * u(rng), 1e5f * u(rng));
   EXPECT_FALSE(schemeOf(spread, 0.1f).linear);
   expectExact(spread, 0.1f);
+}
+
+TEST(CellGrid, RebuildsReuseOrRefitTheKeySchemeAndStayExact) {
+  // The grid keeps last step's key scheme while the particles stay inside its slack and refits when they
+  // leave it; both must give exact neighbours.
+  TaskPool pool(2);
+  ParticleStore store;
+  test::fillStore(store, test::randomPoints(3000, 0.0f, 1.0f, 21));
+  CellGrid grid;
+  grid.setRadius(0.08f);
+  for (float shift : {0.0f, 0.01f, 0.02f, 0.5f, -3.0f, 0.003f}) {
+    float* x = store.floats(ParticleStore::kPosX);
+    float* z = store.floats(ParticleStore::kPosZ);
+    for (uint32_t i = 0; i < store.size(); ++i) x[i] += shift, z[i] -= 0.5f * shift;
+    grid.rebuild(pool, store.floats(ParticleStore::kPosX), store.floats(ParticleStore::kPosY), z, store.size());
+    store.permute(pool, grid.permutation());
+    const float* px = store.floats(ParticleStore::kPosX);
+    const float* py = store.floats(ParticleStore::kPosY);
+    const float* pz = store.floats(ParticleStore::kPosZ);
+    std::vector<float> sum(store.capacity());
+    std::vector<uint32_t> count(store.capacity());
+    pairSumGathered<simd::FloatW>(pool, grid, px, py, pz, store.size(), {sum.data(), count.data()});
+    const float h2 = 0.08f * 0.08f;
+    for (uint32_t i = 0; i < store.size(); i += 7) {
+      uint32_t brute = 0;
+      for (uint32_t j = 0; j < store.size(); ++j) brute += dist2(px[i], py[i], pz[i], px[j], py[j], pz[j]) < h2 ? 1 : 0;
+      ASSERT_EQ(count[i], brute) << "shift " << shift << ", particle " << i;
+    }
+    EXPECT_TRUE(grid.collisionFree());
+  }
 }
 
 TEST(CellGrid, OneAndTwoThreadsGiveTheSameResult) {

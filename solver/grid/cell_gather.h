@@ -33,17 +33,26 @@ class CellGather {
   /// Gathers for the group of particles starting at inBegin that share its cell (stopping at inEnd);
   /// returns the end of the group.
   uint32_t gather(uint32_t inBegin, uint32_t inEnd) {
-    const CellCoord cell = m_grid.cellOf(m_x[inBegin], m_y[inBegin], m_z[inBegin]);
     float lo[3] = {m_x[inBegin], m_y[inBegin], m_z[inBegin]}, hi[3] = {lo[0], lo[1], lo[2]};
     uint32_t groupEnd = inBegin + 1;
-    while (groupEnd < inEnd && m_grid.cellOf(m_x[groupEnd], m_y[groupEnd], m_z[groupEnd]) == cell) {
-      lo[0] = std::min(lo[0], m_x[groupEnd]), hi[0] = std::max(hi[0], m_x[groupEnd]);
-      lo[1] = std::min(lo[1], m_y[groupEnd]), hi[1] = std::max(hi[1], m_y[groupEnd]);
-      lo[2] = std::min(lo[2], m_z[groupEnd]), hi[2] = std::max(hi[2], m_z[groupEnd]);
-      ++groupEnd;
+    auto grow = [&](uint32_t inI) {
+      lo[0] = std::min(lo[0], m_x[inI]), hi[0] = std::max(hi[0], m_x[inI]);
+      lo[1] = std::min(lo[1], m_y[inI]), hi[1] = std::max(hi[1], m_y[inI]);
+      lo[2] = std::min(lo[2], m_z[inI]), hi[2] = std::max(hi[2], m_z[inI]);
+    };
+    NeighborRuns runs;
+    if (m_grid.collisionFree()) {
+      // One cell per key: the group is the run of equal sorted keys.
+      const uint32_t* keys = m_grid.sortedKeys();
+      const uint32_t key = keys[inBegin];
+      while (groupEnd < inEnd && keys[groupEnd] == key) grow(groupEnd++);
+      runs = m_grid.runsForKey(key);
+    } else {
+      const CellCoord cell = m_grid.cellOf(m_x[inBegin], m_y[inBegin], m_z[inBegin]);
+      while (groupEnd < inEnd && m_grid.cellOf(m_x[groupEnd], m_y[groupEnd], m_z[groupEnd]) == cell) grow(groupEnd++);
+      runs = m_grid.runsFor(cell);
     }
-    const NeighborRuns runs = m_grid.runsFor(cell);
-    reserve(runs.candidates() + W);
+    reserve(runs.candidates() + 2 * W);
     const float h2 = m_grid.radius() * m_grid.radius();
     const F lx(lo[0]), ly(lo[1]), lz(lo[2]), hx(hi[0]), hy(hi[1]), hz(hi[2]), h2w(h2), zero(0.0f);
     uint32_t n = 0;
@@ -64,6 +73,14 @@ class CellGather {
         n += static_cast<uint32_t>(count);
       }
     }
+    // Sentinel lanes after the last candidate: far away (r^2 overflows to +inf, failing r < h) with zero
+    // in every other column, so forEachChunk needs no tail mask and masked-off lanes stay finite.
+    for (int k = 0; k < W; ++k) {
+      m_px[n + k] = 1e30f;
+      m_py[n + k] = 0.0f;
+      m_pz[n + k] = 0.0f;
+      for (int c = 0; c < kCols; ++c) m_pc[c][n + k] = 0.0f;
+    }
     m_count = n;
     return groupEnd;
   }
@@ -75,7 +92,7 @@ class CellGather {
   const float* col(int inC) const { return m_pc[inC].data(); }
 
   /// Calls inFn(k, mask, dx, dy, dz, r2) for each W-lane chunk of the packed candidates of particle
-  /// (xi, yi, zi), with d = x_i - x_k and mask = (r < h) & (k inside the packed range).
+  /// (xi, yi, zi), with d = x_i - x_k and mask = r < h (the sentinels past the packed range never pass).
   template <class Fn>
   void forEachChunk(float inXi, float inYi, float inZi, Fn&& inFn) const {
     const F xi(inXi), yi(inYi), zi(inZi), h2(m_grid.radius() * m_grid.radius());
@@ -84,7 +101,7 @@ class CellGather {
       const F dy = yi - simd::load<F>(m_py.data() + k);
       const F dz = zi - simd::load<F>(m_pz.data() + k);
       const F r2 = simd::fma(dz, dz, simd::fma(dy, dy, dx * dx));
-      inFn(k, (r2 < h2) & simd::tailMask<F>(static_cast<int>(m_count - k)), dx, dy, dz, r2);
+      inFn(k, r2 < h2, dx, dy, dz, r2);  // lanes past the count hold sentinels that fail r < h
     }
   }
 

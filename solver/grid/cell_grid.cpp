@@ -30,16 +30,26 @@ void CellGrid::rebuild(const TaskPool& inPool, const float* inX, const float* in
   // foreign candidates (measured at 1M: 231 candidates per particle at >= n, 212 at >= 4n).
   const uint32_t maxBits =
       std::max<uint32_t>(6, static_cast<uint32_t>(std::bit_width(std::max<uint32_t>(inCount, 1) - 1)) + 1);
-  fitKeyScheme(inPool, inX, inY, inZ, inCount, m_tableBitsOverride != 0 ? m_tableBitsOverride : maxBits);
+  const uint32_t bits = m_tableBitsOverride != 0 ? m_tableBitsOverride : maxBits;
+  m_keys.resize(inCount);
+
+  // 1. Key per particle. Particles move little per step, so first try last step's scheme: one pass
+  //    computes each key and the cell box; if the box still fits the scheme's padded box (fitted with
+  //    slack), the keys stand. Otherwise refit the scheme to the box and compute the keys again.
+  bool keysValid = false;
+  if (m_scheme.collisionFree && bits == m_maxBits && inCount > 0) {
+    keysValid = schemeCovers(scan(inPool, inX, inY, inZ, inCount, /*inWriteKeys=*/true));
+  }
+  if (!keysValid) {
+    m_maxBits = bits;
+    fitKeyScheme(scan(inPool, inX, inY, inZ, inCount, false), inCount, bits);
+    uint32_t* keys = m_keys.data();
+    inPool.parallelFor(inCount, kBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+      for (uint32_t i = inBegin; i < inEnd; ++i) keys[i] = m_scheme.key(cellOf(inX[i], inY[i], inZ[i]));
+    });
+  }
   m_tableBits = static_cast<uint32_t>(std::countr_zero(m_scheme.mask + 1u));
   const uint32_t tableSize = m_scheme.mask + 1u;
-
-  // 1. Key per particle.
-  m_keys.resize(inCount);
-  uint32_t* keys = m_keys.data();
-  inPool.parallelFor(inCount, kBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-    for (uint32_t i = inBegin; i < inEnd; ++i) keys[i] = m_scheme.key(cellOf(inX[i], inY[i], inZ[i]));
-  });
 
   // 2. Counting sort by key.
   countingSortByKey(inPool, m_keys, m_tableBits, m_perm, m_scratch);
@@ -48,7 +58,7 @@ void CellGrid::rebuild(const TaskPool& inPool, const float* inX, const float* in
   //    so every entry is written exactly once, in parallel, with no atomics.
   m_cellStart.resize(std::size_t(tableSize) + 1);
   uint32_t* start = m_cellStart.data();
-  keys = m_keys.data();
+  const uint32_t* keys = m_keys.data();
   if (inCount == 0) {
     std::fill(m_cellStart.begin(), m_cellStart.end(), 0u);
     return;
@@ -62,50 +72,94 @@ void CellGrid::rebuild(const TaskPool& inPool, const float* inX, const float* in
   for (uint32_t k = keys[inCount - 1] + 1u; k <= tableSize; ++k) start[k] = inCount;
 }
 
-void CellGrid::fitKeyScheme(const TaskPool& inPool, const float* inX, const float* inY, const float* inZ,
-                            uint32_t inCount, uint32_t inMaxBits) {
-  m_scheme = KeyScheme{};
-  m_scheme.mask = (1u << inMaxBits) - 1u;
-  if (inCount == 0) return;
-  // Cell box of all particles: per-block min/max, reduced in block order (deterministic).
-  struct Box {
-    CellCoord lo, hi;
-  };
+CellGrid::Box CellGrid::scan(const TaskPool& inPool, const float* inX, const float* inY, const float* inZ,
+                             uint32_t inCount, bool inWriteKeys) {
+  // Per-block min/max, reduced in block order (deterministic).
   std::vector<Box> boxes(TaskPool::blockCount(inCount, kBlock));
+  uint32_t* keys = m_keys.data();
   inPool.parallelFor(inCount, kBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     Box b{cellOf(inX[inBegin], inY[inBegin], inZ[inBegin]), cellOf(inX[inBegin], inY[inBegin], inZ[inBegin])};
-    for (uint32_t i = inBegin + 1; i < inEnd; ++i) {
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
       const CellCoord c = cellOf(inX[i], inY[i], inZ[i]);
+      if (inWriteKeys) keys[i] = m_scheme.key(c);
       b.lo = {std::min(b.lo.x, c.x), std::min(b.lo.y, c.y), std::min(b.lo.z, c.z)};
       b.hi = {std::max(b.hi.x, c.x), std::max(b.hi.y, c.y), std::max(b.hi.z, c.z)};
     }
     boxes[inBlock] = b;
   });
-  Box box = boxes[0];
+  Box box = boxes.empty() ? Box{{0, 0, 0}, {0, 0, 0}} : boxes[0];
   for (const Box& b : boxes) {
     box.lo = {std::min(box.lo.x, b.lo.x), std::min(box.lo.y, b.lo.y), std::min(box.lo.z, b.lo.z)};
     box.hi = {std::max(box.hi.x, b.hi.x), std::max(box.hi.y, b.hi.y), std::max(box.hi.z, b.hi.z)};
   }
-  // Extents in double: clamped coordinates span up to 2^63 cells. One spare cell on each side of x keeps
-  // the 3-key windows of adjacent rows apart; one spare row in y likewise.
-  const double ex = double(box.hi.x) - double(box.lo.x) + 3.0;
-  const double ey = double(box.hi.y) - double(box.lo.y) + 3.0;
-  const double ez = double(box.hi.z) - double(box.lo.z) + 3.0;
+  return box;
+}
+
+bool CellGrid::schemeCovers(const Box& inBox) const {
+  // Occupied cells must keep one spare cell on every side inside the padded box.
+  const KeyScheme& k = m_scheme;
+  return inBox.lo.x >= k.ox + 1 && inBox.hi.x <= k.ox + int64_t(k.sx) - 2 && inBox.lo.y >= k.oy + 1 &&
+         inBox.hi.y <= k.oy + k.ny - 2 && inBox.lo.z >= k.oz + 1 && inBox.hi.z <= k.oz + k.nz - 2;
+}
+
+void CellGrid::fitKeyScheme(const Box& inBox, uint32_t inCount, uint32_t inMaxBits) {
+  m_scheme = KeyScheme{};
+  m_scheme.mask = (1u << inMaxBits) - 1u;
+  if (inCount == 0) return;
+  const Box& box = inBox;
+  const double table = double(m_scheme.mask) + 1.0;
+  // Extents in double: clamped coordinates span up to 2^63 cells. One spare cell on each side keeps the
+  // 3-key windows of adjacent rows apart and every neighbour inside the box. One more cell of slack (when
+  // it still fits the table) lets the next steps reuse the scheme while the fluid moves: the box's faces
+  // move less than 0.4 h per step. (An eighth of the extent as slack pushed the 1M block's table from 2^18
+  // to 2^19 keys and cost what it saved.)
+  const double bx = double(box.hi.x) - double(box.lo.x) + 1.0;
+  const double by = double(box.hi.y) - double(box.lo.y) + 1.0;
+  const double bz = double(box.hi.z) - double(box.lo.z) + 1.0;
+  double pad = 2.0;
+  if ((bx + 2 * pad) * (by + 2 * pad) * (bz + 2 * pad) > table) pad = 1.0;
+  const double ex = bx + 2 * pad, ey = by + 2 * pad, ez = bz + 2 * pad;
   // Linear keys while one z-slab of the box fits in the table (rows then never alias inside a slab).
   // The table then shrinks to the box when the box is smaller: fewer radix bits, a shorter start table.
-  if (ex * ey <= double(m_scheme.mask) + 1.0) {
+  if (ex * ey <= table) {
     const double volume = ex * ey * ez;
     if (m_tableBitsOverride == 0 && volume < double(m_scheme.mask)) {
       const uint32_t bits = std::max<uint32_t>(6, static_cast<uint32_t>(std::ceil(std::log2(volume))));
       m_scheme.mask = (1u << std::min(bits, inMaxBits)) - 1u;
     }
+    const int64_t p = static_cast<int64_t>(pad);
     m_scheme.linear = true;
-    m_scheme.ox = box.lo.x - 1;
-    m_scheme.oy = box.lo.y - 1;
-    m_scheme.oz = box.lo.z - 1;
+    m_scheme.ox = box.lo.x - p;
+    m_scheme.oy = box.lo.y - p;
+    m_scheme.oz = box.lo.z - p;
     m_scheme.sx = static_cast<uint64_t>(ex);
     m_scheme.sxy = static_cast<uint64_t>(ex) * static_cast<uint64_t>(ey);
+    m_scheme.ny = static_cast<int64_t>(ey);
+    m_scheme.nz = static_cast<int64_t>(ez);
+    // Every occupied cell and its 26 neighbours lie inside the padded box; if the box fits the table,
+    // distinct cells have distinct keys and a neighbour's key is a fixed offset: see runsForKey().
+    m_scheme.collisionFree = volume <= double(m_scheme.mask) + 1.0;
   }
+}
+
+NeighborRuns CellGrid::runsForKey(uint32_t inKey) const {
+  NeighborRuns out;
+  if (m_count == 0) return out;
+  if (m_mode == NeighborMode::SameCellOnly) {
+    out.runs[0] = keyRun(inKey);
+    out.count = out.runs[0].end > out.runs[0].begin ? 1 : 0;
+    return out;
+  }
+  // Rows (dy, dz) in increasing key order; inside the padded box no row wraps and no two overlap.
+  const int64_t sx = static_cast<int64_t>(m_scheme.sx), sxy = static_cast<int64_t>(m_scheme.sxy);
+  for (int64_t dz = -1; dz <= 1; ++dz) {
+    for (int64_t dy = -1; dy <= 1; ++dy) {
+      const int64_t centre = int64_t(inKey) + dy * sx + dz * sxy;
+      const ParticleRun r{m_cellStart[centre - 1], m_cellStart[centre + 2]};
+      if (r.end > r.begin) out.runs[out.count++] = r;
+    }
+  }
+  return out;
 }
 
 NeighborRuns CellGrid::runsFor(const CellCoord& inC) const {

@@ -50,6 +50,12 @@ class CellGrid {
   CellCoord cellOf(float inX, float inY, float inZ) const { return sph::cellOf(inX, inY, inZ, m_invCell); }
   /// Neighbour candidates of every particle in cell inC (in sorted order, valid after permute).
   NeighborRuns runsFor(const CellCoord& inC) const;
+  /// With a collision-free key scheme, a key names one cell: its runs from key offsets alone (no hashing,
+  /// no merging), and the sorted key array tells which particles share a cell (no floor() per particle).
+  bool collisionFree() const { return m_scheme.collisionFree; }
+  NeighborRuns runsForKey(uint32_t inKey) const;
+  /// Key of each particle in sorted order (valid after rebuild; the store is permuted to match).
+  const uint32_t* sortedKeys() const { return m_keys.data(); }
   /// Sorted index range of one key (the particle's own cell plus any cells colliding with it).
   ParticleRun keyRun(uint32_t inKey) const { return {m_cellStart[inKey], m_cellStart[inKey + 1]}; }
 
@@ -57,14 +63,22 @@ class CellGrid {
   std::size_t bytes() const;
 
  private:
-  void fitKeyScheme(const TaskPool& inPool, const float* inX, const float* inY, const float* inZ, uint32_t inCount,
-                    uint32_t inMaxBits);
+  struct Box {
+    CellCoord lo, hi;
+  };
+  /// Cell box of all particles; with inWriteKeys also each particle's key under the current scheme.
+  Box scan(const TaskPool& inPool, const float* inX, const float* inY, const float* inZ, uint32_t inCount,
+           bool inWriteKeys);
+  void fitKeyScheme(const Box& inBox, uint32_t inCount, uint32_t inMaxBits);
+  /// Whether every cell of the box and its neighbours keeps a collision-free key under the current scheme.
+  bool schemeCovers(const Box& inBox) const;
 
   float m_radius = 0.0f;
   double m_invCell = 0.0;
   NeighborMode m_mode = NeighborMode::Exact;
   uint32_t m_tableBitsOverride = 0;
   uint32_t m_tableBits = 0;
+  uint32_t m_maxBits = 0;
   KeyScheme m_scheme;
   uint32_t m_count = 0;
   std::vector<uint32_t> m_keys;       ///< sorted keys after rebuild
@@ -76,9 +90,18 @@ class CellGrid {
 /// Caches the runs of the last cell seen: consecutive sorted particles mostly share a cell.
 class RunCache {
  public:
-  explicit RunCache(const CellGrid& inGrid) : m_grid(inGrid) {}
-  /// Runs for the particle at (x, y, z), recomputed only when the cell changes.
-  const NeighborRuns& runsAt(float inX, float inY, float inZ) {
+  explicit RunCache(const CellGrid& inGrid) : m_grid(inGrid), m_keys(inGrid.sortedKeys()) {}
+  /// Runs for sorted particle i at (x, y, z), recomputed only when the cell changes.
+  const NeighborRuns& runsAt(uint32_t inI, float inX, float inY, float inZ) {
+    if (m_grid.collisionFree()) {
+      const uint32_t key = m_keys[inI];
+      if (!m_valid || key != m_key) {
+        m_key = key;
+        m_runs = m_grid.runsForKey(key);
+        m_valid = true;
+      }
+      return m_runs;
+    }
     const CellCoord c = m_grid.cellOf(inX, inY, inZ);
     if (!m_valid || !(c == m_cell)) {
       m_cell = c;
@@ -87,12 +110,12 @@ class RunCache {
     }
     return m_runs;
   }
-  /// Whether (x, y, z) lies in the cell of the last runsAt() call (so it shares those runs).
-  bool sameCell(float inX, float inY, float inZ) const { return m_valid && m_grid.cellOf(inX, inY, inZ) == m_cell; }
 
  private:
   const CellGrid& m_grid;
+  const uint32_t* m_keys;
   CellCoord m_cell{0, 0, 0};
+  uint32_t m_key = 0;
   NeighborRuns m_runs;
   bool m_valid = false;
 };

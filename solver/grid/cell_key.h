@@ -60,9 +60,11 @@ inline uint64_t rowHash(int64_t inY, int64_t inZ) {
 /// How cell coordinates map to keys; all arithmetic is modulo 2^64, then masked to the table.
 struct KeyScheme {
   bool linear = false;   ///< Linear (fitted strides) or Mixed (hashed rows)
+  bool collisionFree = false;  ///< Linear and the whole padded box fits the table: one cell per key
   uint32_t mask = 0;     ///< tableSize - 1, tableSize a power of two
   int64_t ox = 0, oy = 0, oz = 0;  ///< origin cell of the fitted box
   uint64_t sx = 1, sxy = 1;        ///< strides of y and z in keys
+  int64_t ny = 0, nz = 0;          ///< padded box extent in y and z (cells); x's is sx
 
   /// Key of cell inC.
   uint32_t key(const CellCoord& inC) const {

@@ -14,7 +14,8 @@ namespace {
 constexpr uint32_t kMaxDigitBits = 11;
 // At most 64 blocks: enough parallel slack for many threads, small serial prefix sum.
 constexpr uint32_t kMaxBlocks = 64;
-constexpr uint32_t kMinBlockSize = 4096;
+// Below this a block is not worth a task: small sorts run inline (10k particles: 0.17 -> 0.12 ms on 2 threads).
+constexpr uint32_t kMinBlockSize = 16384;
 
 }  // namespace
 

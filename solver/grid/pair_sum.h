@@ -31,7 +31,7 @@ void pairSum(const TaskPool& inPool, const CellGrid& inGrid, const float* inX, c
   inPool.parallelFor(inCount, 2048, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     RunCache cache(inGrid);
     for (uint32_t i = inBegin; i < inEnd; ++i) {
-      const NeighborRuns& nr = cache.runsAt(inX[i], inY[i], inZ[i]);
+      const NeighborRuns& nr = cache.runsAt(i, inX[i], inY[i], inZ[i]);
       const F xi(inX[i]), yi(inY[i]), zi(inZ[i]), h2w(h2);
       F sum(0.0f), count(0.0f);
       for (int r = 0; r < nr.count; ++r) {
