@@ -133,6 +133,20 @@ TEST(Wcsph, FarTooLargeRequestedStepIsCappedAndReported) {
   expectSane(*w, n, budget);
 }
 
+TEST(Wcsph, BothKernelsRunADamBreakWithoutNonFiniteValues) {
+  for (KernelType kernel : {KernelType::CubicSpline, KernelType::WendlandC2}) {
+    SceneDesc scene = damBreak(0.04f);
+    scene.fluid.kernel = kernel;
+    auto w = make(scene);
+    const uint32_t n = w->particles().size();
+    const double budget = energyBudget(*w, 0.0f);
+    const StepStatus st = w->advanceTo(0.3);
+    EXPECT_EQ(st.flags & kNonFinite, 0u) << "kernel " << int(kernel);
+    expectSane(*w, n, budget);
+    EXPECT_GT(w->stats().kineticEnergy, 0.0);
+  }
+}
+
 TEST(Wcsph, MomentumIsConservedWithoutGravityOrColliders) {
   SceneDesc scene = test::blockScene({0, 0, 0}, {0.2f, 0.2f, 0.2f}, 0.02f);
   scene.gravity = {0, 0, 0};

@@ -119,7 +119,8 @@ WallKernelTable::WallKernelTable(KernelType inKernel, float inH, float inSpacing
 }
 
 float WallKernelTable::lookup(const std::vector<float>& inT, float inD) const {
-  if (inT.empty()) return 0.0f;
+  // Beyond the support, and NaN (a particle with a non-finite position), contribute nothing.
+  if (inT.empty() || !(inD < m_h)) return 0.0f;
   const float u = std::clamp(inD / m_h, 0.0f, 1.0f) * kSamples;
   const int i = std::min(static_cast<int>(u), kSamples - 1);
   const float f = u - float(i);

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -73,13 +74,19 @@ class CellGather {
         n += static_cast<uint32_t>(count);
       }
     }
-    // Sentinel lanes after the last candidate: far away (r^2 overflows to +inf, failing r < h) with zero
-    // in every other column, so forEachChunk needs no tail mask and masked-off lanes stay finite.
-    for (int k = 0; k < W; ++k) {
-      m_px[n + k] = 1e30f;
-      m_py[n + k] = 0.0f;
-      m_pz[n + k] = 0.0f;
-      for (int c = 0; c < kCols; ++c) m_pc[c][n + k] = 0.0f;
+    // Sentinel lanes after the last candidate, 4 h beyond the group's box in x: every particle of the group
+    // is then more than h from them (r < h fails) while all differences stay finite, so masked products
+    // are exactly 0 and forEachChunk needs no tail mask. At coordinates so large that hi.x + 4h rounds back
+    // to hi.x, no such sentinel exists and the tail mask is used instead.
+    const float far = hi[0] + 4.0f * m_grid.radius();
+    m_sentinel = far > hi[0] && std::isfinite(far);
+    if (m_sentinel) {
+      for (int k = 0; k < W; ++k) {
+        m_px[n + k] = far;
+        m_py[n + k] = lo[1];
+        m_pz[n + k] = lo[2];
+        for (int c = 0; c < kCols; ++c) m_pc[c][n + k] = 0.0f;
+      }
     }
     m_count = n;
     return groupEnd;
@@ -92,16 +99,27 @@ class CellGather {
   const float* col(int inC) const { return m_pc[inC].data(); }
 
   /// Calls inFn(k, mask, dx, dy, dz, r2) for each W-lane chunk of the packed candidates of particle
-  /// (xi, yi, zi), with d = x_i - x_k and mask = r < h (the sentinels past the packed range never pass).
+  /// (xi, yi, zi), with d = x_i - x_k and mask = (r < h) & (k inside the packed range).
   template <class Fn>
   void forEachChunk(float inXi, float inYi, float inZi, Fn&& inFn) const {
     const F xi(inXi), yi(inYi), zi(inZi), h2(m_grid.radius() * m_grid.radius());
-    for (uint32_t k = 0; k < m_count; k += W) {
+    // Whole chunks need only r < h; so does the last, partial one when sentinels pad it. Otherwise it adds
+    // the tail mask (lanes past the count then hold stale but finite candidates of an earlier group).
+    const uint32_t whole = m_sentinel ? (m_count + W - 1) / W * W : m_count / W * W;
+    uint32_t k = 0;
+    for (; k < whole; k += W) {
       const F dx = xi - simd::load<F>(m_px.data() + k);
       const F dy = yi - simd::load<F>(m_py.data() + k);
       const F dz = zi - simd::load<F>(m_pz.data() + k);
       const F r2 = simd::fma(dz, dz, simd::fma(dy, dy, dx * dx));
-      inFn(k, r2 < h2, dx, dy, dz, r2);  // lanes past the count hold sentinels that fail r < h
+      inFn(k, r2 < h2, dx, dy, dz, r2);
+    }
+    if (k < m_count) {
+      const F dx = xi - simd::load<F>(m_px.data() + k);
+      const F dy = yi - simd::load<F>(m_py.data() + k);
+      const F dz = zi - simd::load<F>(m_pz.data() + k);
+      const F r2 = simd::fma(dz, dz, simd::fma(dy, dy, dx * dx));
+      inFn(k, (r2 < h2) & simd::tailMask<F>(static_cast<int>(m_count - k)), dx, dy, dz, r2);
     }
   }
 
@@ -122,6 +140,7 @@ class CellGather {
   std::vector<float> m_px, m_py, m_pz;
   std::array<std::vector<float>, kCols> m_pc;
   uint32_t m_count = 0;
+  bool m_sentinel = false;
 };
 
 }  // namespace sph

@@ -60,8 +60,8 @@ void computeDensity(const TaskPool& inPool, const CellGrid& inGrid, const K& inK
       for (; i < groupEnd; ++i) {
         F sum(0.0f);
         gather.forEachChunk(ioV.x[i], ioV.y[i], ioV.z[i], [&](uint32_t inK, auto inMask, F, F, F, F inR2) {
-          const F w = inKernel.w(simd::sqrt(inR2));
-          sum = simd::fma(simd::select(inMask, simd::load<F>(m + inK), F(0.0f)), w, sum);
+          // Mask the product, not a factor: a masked lane may hold any kernel value.
+          sum += simd::select(inMask, simd::load<F>(m + inK) * inKernel.w(simd::sqrt(inR2)), F(0.0f));
         });
         finish(i, sum);
       }
