@@ -8,7 +8,7 @@
 #include <algorithm>
 
 #include "effects/effect.h"
-#include "grid/cell_gather.h"
+#include "effects/velocity_difference.h"
 
 namespace sph {
 namespace {
@@ -21,34 +21,21 @@ class ViscosityMuller2003 final : public Effect {
   float maxTimeStep(float inH) const override { return m_nu > 0.0f ? 0.125f * inH * inH / m_nu : 1e30f; }
   float fusedViscosity() const override { return m_nu; }
 
-  void apply(const EffectContext& inCtx) override { run<simd::FloatW>(inCtx); }
-
- private:
-  template <class F>
-  void run(const EffectContext& inCtx) const {
+  void apply(const EffectContext& inCtx) override {
+    using F = simd::FloatW;
     const FluidView& v = inCtx.view;
     const ViscosityLaplacian lap(inCtx.h);
     const float nu = m_nu;
-    inCtx.pool.parallelFor(v.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-      CellGather<F, 4> gather(inCtx.grid, v.x, v.y, v.z, {v.vol, v.vx, v.vy, v.vz});
-      for (uint32_t i = inBegin; i < inEnd;) {
-        const uint32_t groupEnd = gather.gather(i, inEnd);
-        for (; i < groupEnd; ++i) {
-          const F vxi(v.vx[i]), vyi(v.vy[i]), vzi(v.vz[i]);
-          F sx(0.0f), sy(0.0f), sz(0.0f);
-          gather.forEachChunk(v.x[i], v.y[i], v.z[i], [&](uint32_t inK, auto inMask, F, F, F, F inR2) {
-            const F k = simd::select(inMask, simd::load<F>(gather.col(0) + inK) * lap.lap(simd::sqrt(inR2)), F(0.0f));
-            sx = simd::fma(k, simd::load<F>(gather.col(1) + inK) - vxi, sx);
-            sy = simd::fma(k, simd::load<F>(gather.col(2) + inK) - vyi, sy);
-            sz = simd::fma(k, simd::load<F>(gather.col(3) + inK) - vzi, sz);
-          });
-          v.ax[i] += nu * simd::reduceAdd(sx);
-          v.ay[i] += nu * simd::reduceAdd(sy);
-          v.az[i] += nu * simd::reduceAdd(sz);
-        }
-      }
-    });
+    sumVelocityDifferences<F>(
+        inCtx, [&](F inR) { return lap.lap(inR); },
+        [&](uint32_t inI, float inSx, float inSy, float inSz) {
+          v.ax[inI] += nu * inSx;
+          v.ay[inI] += nu * inSy;
+          v.az[inI] += nu * inSz;
+        });
   }
+
+ private:
   float m_nu;
 };
 

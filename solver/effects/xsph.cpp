@@ -3,7 +3,7 @@
 // It reads every neighbour's velocity while writing its own, so it writes into three scratch columns that
 // it registers on creation (a scene without xsph has no such columns) and copies them back.
 #include "effects/effect.h"
-#include "grid/cell_gather.h"
+#include "effects/velocity_difference.h"
 
 namespace sph {
 namespace {
@@ -34,25 +34,13 @@ class Xsph final : public Effect {
     float* oy = m_store.floats(m_out[1]);
     float* oz = m_store.floats(m_out[2]);
     const float c = m_c;
-    inCtx.pool.parallelFor(v.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-      CellGather<F, 4> gather(inCtx.grid, v.x, v.y, v.z, {v.vol, v.vx, v.vy, v.vz});
-      for (uint32_t i = inBegin; i < inEnd;) {
-        const uint32_t groupEnd = gather.gather(i, inEnd);
-        for (; i < groupEnd; ++i) {
-          const F vxi(v.vx[i]), vyi(v.vy[i]), vzi(v.vz[i]);
-          F sx(0.0f), sy(0.0f), sz(0.0f);
-          gather.forEachChunk(v.x[i], v.y[i], v.z[i], [&](uint32_t inK, auto inMask, F, F, F, F inR2) {
-            const F k = simd::select(inMask, simd::load<F>(gather.col(0) + inK) * inKernel.w(simd::sqrt(inR2)), F(0.0f));
-            sx = simd::fma(k, simd::load<F>(gather.col(1) + inK) - vxi, sx);
-            sy = simd::fma(k, simd::load<F>(gather.col(2) + inK) - vyi, sy);
-            sz = simd::fma(k, simd::load<F>(gather.col(3) + inK) - vzi, sz);
-          });
-          ox[i] = v.vx[i] + c * simd::reduceAdd(sx);
-          oy[i] = v.vy[i] + c * simd::reduceAdd(sy);
-          oz[i] = v.vz[i] + c * simd::reduceAdd(sz);
-        }
-      }
-    });
+    sumVelocityDifferences<F>(
+        inCtx, [&](F inR) { return inKernel.w(inR); },
+        [&](uint32_t inI, float inSx, float inSy, float inSz) {
+          ox[inI] = v.vx[inI] + c * inSx;
+          oy[inI] = v.vy[inI] + c * inSy;
+          oz[inI] = v.vz[inI] + c * inSz;
+        });
     inCtx.pool.parallelFor(v.n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
       for (uint32_t i = inBegin; i < inEnd; ++i) {
         v.vx[i] = ox[i];
