@@ -7,6 +7,7 @@ add_library(sph_solver STATIC
   grid/cell_grid.cpp
   colliders/collider.cpp
   passes/sph_passes.cpp
+  pressure/dfsph_solver.cpp
   effects/effect_registry.cpp
   effects/viscosity_muller2003.cpp
   effects/xsph.cpp

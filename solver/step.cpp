@@ -1,6 +1,6 @@
-// The WCSPH step as one readable sequence of stages (Becker & Teschner 2007; Koschier et al. 2019,
-// Algorithm 1 with a state equation). Each stage is timed into StageTimes under the same name.
+// The two step sequences, each one readable list of stages, timed into StageTimes under the same names.
 //
+// WCSPH (Becker & Teschner 2007; Koschier et al. 2019, Algorithm 1 with a state equation):
 //   1. sort by cell      keys, counting sort, permute every persistent column     (grid/cell_grid.h)
 //   2. density           rho_i = sum_j m_j W_ij + walls                            (passes/sph_passes.h)
 //   3. pressure          Tait equation of state, clamped at 0
@@ -11,6 +11,18 @@
 //   8. velocity effects  e.g. XSPH
 //   9. integrate x       x += dt v
 //  10. collide           project out of solids, restitution and friction
+//
+// DFSPH (Bender & Koschier 2017, Algorithm 2, with the divergence solve moved to the top of the next
+// step, which is the same sequence):
+//   1. sort by cell
+//   2. density           rho_i and the DFSPH factor alpha_i                        (pressure/dfsph_solver.h)
+//   3. divergence solve  D rho / Dt -> 0 for the velocities the last step left
+//   4. forces            a = g + every force effect (viscosity as its own pass)
+//   5. time step         CFL on v_max (no sound speed), force and effect limits
+//   6. integrate v       v* = v + dt a, then velocity effects
+//   7. density solve     rho* -> rho0 for the step about to be taken
+//   8. integrate x       x += dt v*
+//   9. collide
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -79,10 +91,38 @@ void World::computeForcesPass() {
   }
 }
 
+void World::applyNonPressureForces() {
+  const FluidView v = makeFluidView(m_store, m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz);
+  setAcceleration(m_pool, v, m_scene.gravity);
+  const EffectContext ctx{m_pool, m_grid, v, m_scene.fluid.kernel, m_h, 0.0f};
+  for (const auto& e : m_effects)
+    if (e->stage() == EffectStage::Forces) e->apply(ctx);
+}
+
+void World::collidePass(StepStatus& ioStatus) {
+  const FluidView v = makeFluidView(m_store, m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz);
+  const CollideResult c = collide(m_pool, m_prims, 0.5f * m_scene.fluid.spacing, v);
+  ioStatus.projected = c.projected;
+  ioStatus.nonFinite = c.nonFinite;
+  if (c.projected > 0) ioStatus.flags |= kPenetration;
+  if (c.nonFinite > 0) ioStatus.flags |= kNonFinite;
+}
+
 float World::chooseTimeStep(float inMaxDt, StepStatus& ioStatus) {
   const FluidView v = makeFluidView(m_store, m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz);
   const Motion motion = measureMotion(m_pool, v);
   const SolverDesc& s = m_scene.solver;
+  if (s.type == SolverType::Dfsph) {
+    // Incompressible: no sound speed, only the particle's own motion over the step (B&K 2015 sec. 5:
+    // CFL on the velocity after the step's acceleration, here bounded by v + |a| dt_max).
+    const float vStep = std::sqrt(motion.maxV2) + std::sqrt(motion.maxA2) * std::min(s.maxTimeStep, inMaxDt);
+    float stable = vStep > 0.0f ? s.cfl * m_h / vStep : 1e30f;
+    if (motion.maxA2 > 0.0f) stable = std::min(stable, 0.25f * std::sqrt(m_h / std::sqrt(motion.maxA2)));
+    for (const auto& e : m_effects) stable = std::min(stable, e->maxTimeStep(m_h));
+    ioStatus.stableDt = stable;
+    if (s.maxTimeStep > stable) ioStatus.flags |= kDtCapped;
+    return std::max(std::min({stable, s.maxTimeStep, inMaxDt}), std::min(s.minTimeStep, inMaxDt));
+  }
   // Monaghan 1992 / Becker & Teschner 2007 eq. (9): acoustic CFL and the force criterion. The sound speed
   // is the Tait EOS's local one at the most compressed particle, c = c0 (rho / rho0)^((gamma - 1) / 2):
   // with c0 alone, an impact that compresses fluid against a wall resolves its pressure wave too coarsely
@@ -104,6 +144,10 @@ float World::chooseTimeStep(float inMaxDt, StepStatus& ioStatus) {
 }
 
 StepStatus World::step(float inMaxDt) {
+  return m_dfsph ? stepDfsph(inMaxDt) : stepWcsph(inMaxDt);
+}
+
+StepStatus World::stepWcsph(float inMaxDt) {
   StepStatus status;
   StageTimer timer;
   StageTimes& t = m_times;
@@ -141,12 +185,65 @@ StepStatus World::step(float inMaxDt) {
   integratePosition(m_pool, v, dt);
   timer.lap(t.integrate);
   // 10. Collide: nothing ends the step inside a solid.
-  const CollideResult c = collide(m_pool, m_prims, 0.5f * m_scene.fluid.spacing, v);
+  collidePass(status);
   timer.lap(t.collide);
-  status.projected = c.projected;
-  status.nonFinite = c.nonFinite;
-  if (c.projected > 0) status.flags |= kPenetration;
-  if (c.nonFinite > 0) status.flags |= kNonFinite;
+
+  m_time += dt;
+  m_lastDt = dt;
+  ++m_steps;
+  ++t.steps;
+  t.total += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  return status;
+}
+
+StepStatus World::stepDfsph(float inMaxDt) {
+  StepStatus status;
+  StageTimer timer;
+  StageTimes& t = m_times;
+  const Clock::time_point start = Clock::now();
+  const SolverDesc& s = m_scene.solver;
+
+  // 1. Sort by cell.
+  sortByCell();
+  timer.lap(t.sort);
+  // 2. Density and the DFSPH factor of the positions the last step reached.
+  const FluidView v = makeFluidView(m_store, m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz);
+  const WallSet walls{&m_prims, &m_wallTable, m_scene.fluid.restDensity, m_h};
+  const DfsphContext ctx{m_pool, m_grid, walls, v, m_scene.fluid.kernel};
+  m_dfsph->computeDensityAndFactor(ctx, m_store);
+  timer.lap(t.density);
+  // 3. Divergence-free velocities (B&K 2017 sec. 4.2), over the step the positions last moved by.
+  if (s.divergenceSolve && m_lastDt > 0.0f) {
+    const SolveReport r = m_dfsph->solveDivergence(ctx, m_store, m_lastDt);
+    status.divergenceIterations = static_cast<uint32_t>(r.iterations);
+    status.divergenceError = r.error;
+    if (r.error > s.divergenceTolerance) status.flags |= kSolverNotConverged;
+  }
+  timer.lap(t.divergence);
+  // 4. Non-pressure forces: gravity and every force effect.
+  applyNonPressureForces();
+  timer.lap(t.forces);
+  // 5. Time step.
+  const float dt = chooseTimeStep(inMaxDt, status);
+  status.dt = dt;
+  // 6. Predicted velocities v* = v + dt a, then velocity filters.
+  integrateVelocity(m_pool, v, dt);
+  timer.lap(t.integrate);
+  const EffectContext ectx{m_pool, m_grid, v, m_scene.fluid.kernel, m_h, dt};
+  for (const auto& e : m_effects)
+    if (e->stage() == EffectStage::Velocity) e->apply(ectx);
+  timer.lap(t.effects);
+  // 7. Constant density (B&K 2017 sec. 4.1): correct v* so that the step ends at rho0.
+  const SolveReport r = m_dfsph->solveDensity(ctx, m_store, dt);
+  status.densityIterations = static_cast<uint32_t>(r.iterations);
+  status.densityError = r.error;
+  if (r.error > s.densityTolerance) status.flags |= kSolverNotConverged;
+  timer.lap(t.pressure);
+  // 8-9. Move and collide.
+  integratePosition(m_pool, v, dt);
+  timer.lap(t.integrate);
+  collidePass(status);
+  timer.lap(t.collide);
 
   m_time += dt;
   m_lastDt = dt;
@@ -159,11 +256,19 @@ StepStatus World::step(float inMaxDt) {
 StepStatus World::advanceTo(double inTime) {
   StepStatus all;
   while (m_time < inTime - 1e-9) {
-    const double remaining = inTime - m_time;
-    const StepStatus s = step(static_cast<float>(remaining));
+    // Land on inTime without a sliver of a last step: when what remains is between one and two of the
+    // last steps, take half of it now. A sliver would make DFSPH correct the whole remaining density
+    // error in microseconds, with pressures that the warm start would then carry into the next step.
+    double request = inTime - m_time;
+    if (m_lastDt > 0.0f && request > m_lastDt && request < 2.0 * m_lastDt) request *= 0.5;
+    const StepStatus s = step(static_cast<float>(request));
     all.flags |= s.flags;
     all.projected += s.projected;
     all.nonFinite += s.nonFinite;
+    all.densityIterations += s.densityIterations;
+    all.divergenceIterations += s.divergenceIterations;
+    all.densityError = s.densityError;
+    all.divergenceError = s.divergenceError;
     all.dt = s.dt;
     all.stableDt = s.stableDt;
     if (s.dt <= 0.0f) break;  // cannot progress (zero minimum step): report rather than spin

@@ -91,6 +91,11 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
     cs = std::max(1.0f, 10.0f * (fall + maxV));
   }
   w->m_cs = cs;
+  if (inScene.solver.type == SolverType::Dfsph) {
+    // A full neighbourhood: the particles of a cubic lattice within h, (4/3) pi (h / s)^3.
+    const float expected = 4.18879f * f.supportFactor * f.supportFactor * f.supportFactor;
+    w->m_dfsph = std::make_unique<DfsphSolver>(w->m_store, inScene.solver, expected);
+  }
   w->m_tait = f.restDensity * cs * cs / inScene.solver.gamma;
   return w;
 }

@@ -12,7 +12,10 @@ add_executable(sph_tests
   cell_grid_test.cpp
   test_scenes.h
   kernels_test.cpp
+  physics_checks.h
   wcsph_test.cpp
+  hard_cases_test.cpp
+  dfsph_test.cpp
   scene_loader_test.cpp
   effects_test.cpp
   stl_loader_test.cpp

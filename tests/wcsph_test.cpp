@@ -9,143 +9,17 @@
 #include "effects/effect.h"
 #include "passes/sph_passes.h"
 #include "sph/world.h"
-#include "test_scenes.h"
+#include "physics_checks.h"
 
 namespace sph {
 namespace {
 
-std::unique_ptr<World> make(const SceneDesc& inScene, int inThreads = 2) {
-  auto w = World::create(inScene, inThreads);
-  EXPECT_TRUE(w.ok()) << w.message();
-  return w.ok() ? std::move(w.value()) : nullptr;
-}
-
-/// The invariants every hard case must keep.
-void expectSane(const World& inW, uint32_t inCount, double inMaxKinetic) {
-  const ParticleStore& s = inW.particles();
-  ASSERT_EQ(s.size(), inCount) << "particles were lost or created";
-  const float r = 0.5f * inW.scene().fluid.spacing;
-  for (uint32_t i = 0; i < s.size(); ++i) {
-    const float x = s.floats(ParticleStore::kPosX)[i], y = s.floats(ParticleStore::kPosY)[i],
-                z = s.floats(ParticleStore::kPosZ)[i];
-    ASSERT_TRUE(std::isfinite(x) && std::isfinite(y) && std::isfinite(z)) << "particle " << i;
-    ASSERT_TRUE(std::isfinite(s.floats(ParticleStore::kVelX)[i]) && std::isfinite(s.floats(ParticleStore::kVelZ)[i]));
-    for (const Primitive& p : inW.primitives()) {
-      Vec3 n;
-      ASSERT_GE(p.distance(x, y, z, n), r * (1.0f - 1e-3f)) << "particle " << i << " inside a collider at (" << x
-                                                            << ", " << y << ", " << z << ")";
-      if (p.kind == Primitive::Kind::OpenBox) {
-        ASSERT_TRUE(x > p.a.x && x < p.b.x && y > p.a.y && y < p.b.y && z > p.a.z) << "particle " << i << " left the tank";
-      }
-    }
-  }
-  EXPECT_LE(inW.stats().kineticEnergy, inMaxKinetic);
-}
-
-/// Potential energy available to a scene: total mass x g x (fluid top - tank floor), plus initial KE.
-double energyBudget(const World& inW, float inFloorZ) {
-  double e = 0;
-  const ParticleStore& s = inW.particles();
-  const float g = length(inW.scene().gravity);
-  for (uint32_t i = 0; i < s.size(); ++i) {
-    const float* v[] = {s.floats(ParticleStore::kVelX), s.floats(ParticleStore::kVelY), s.floats(ParticleStore::kVelZ)};
-    const float m = s.floats(ParticleStore::kMass)[i];
-    e += m * g * (s.floats(ParticleStore::kPosZ)[i] - inFloorZ) + 0.5 * m * (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]);
-  }
-  return e;
-}
-
-SceneDesc damBreak(float inSpacing) {
-  SceneDesc s = test::blockScene({0, 0, 0}, {0.2f, 0.2f, 0.4f}, inSpacing);
-  s.colliders.push_back(test::openBox({0, 0, 0}, {0.8f, 0.2f, 1.2f}, 2.0f * inSpacing));
-  s.effects.push_back({"viscosity", {{"nu", 0.005f}}});
-  return s;
-}
+using test::damBreak;
+using test::energyBudget;
+using test::expectSane;
+using test::make;
 
 }  // namespace
-
-TEST(Wcsph, IsolatedParticleFallsWithExactlyG) {
-  SceneDesc scene = test::blockScene({0, 0, 1}, {0.02f, 0.02f, 1.02f}, 0.02f);
-  scene.solver.maxTimeStep = 1e-3f;
-  auto w = make(scene);
-  ASSERT_EQ(w->particles().size(), 1u);
-  const float z0 = w->particles().floats(ParticleStore::kPosZ)[0];
-  const int n = 200;
-  for (int k = 0; k < n; ++k) w->step(1e-3f);
-  const ParticleStore& s = w->particles();
-  // Alone, its only neighbour is itself: pressure and viscosity vanish and a = g exactly.
-  EXPECT_EQ(s.floats(ParticleStore::kAccZ)[0], -9.81f);
-  EXPECT_EQ(s.floats(ParticleStore::kAccX)[0], 0.0f);
-  EXPECT_NEAR(s.floats(ParticleStore::kVelZ)[0], -9.81f * n * 1e-3f, 1e-5f);
-  // Symplectic Euler: z_n = z_0 - g dt^2 n (n + 1) / 2.
-  EXPECT_NEAR(s.floats(ParticleStore::kPosZ)[0], z0 - 9.81f * 1e-6f * n * (n + 1) / 2.0f, 1e-4f);
-  EXPECT_NEAR(w->time(), 0.2, 1e-6);
-}
-
-TEST(Wcsph, TwoParticlesAtExactlyTheSamePosition) {
-  SceneDesc scene = test::blockScene({0, 0, 0.1f}, {0.02f, 0.02f, 0.12f}, 0.02f);
-  scene.colliders.push_back(test::openBox({-0.2f, -0.2f, 0}, {0.2f, 0.2f, 0.5f}, 0.04f));
-  auto w = make(scene);
-  ParticleStore& s = w->particles();
-  const uint32_t j = s.append(1);
-  for (uint16_t c = 0; c < s.columnCount(); ++c) s.uints(ColumnId{c})[j] = s.uints(ColumnId{c})[0];
-  s.uints(ParticleStore::kId)[j] = 1;
-  const double budget = energyBudget(*w, 0.0f);
-  for (int k = 0; k < 400; ++k) w->step(1e-3f);
-  expectSane(*w, 2, budget);
-}
-
-TEST(Wcsph, BlockDroppedOntoASphereAndAPlaneInATank) {
-  SceneDesc scene = test::blockScene({-0.1f, -0.1f, 0.4f}, {0.1f, 0.1f, 0.6f}, 0.02f);
-  scene.colliders.push_back(test::openBox({-0.4f, -0.4f, 0}, {0.4f, 0.4f, 1.0f}, 0.04f));
-  scene.colliders.push_back(test::ground(0.05f));  // a raised floor inside the tank
-  ColliderDesc ball;
-  ball.type = ColliderType::Sphere;
-  ball.center = {0.03f, 0.0f, 0.2f};
-  ball.radius = 0.1f;
-  ball.restitution = 0.2f;
-  scene.colliders.push_back(ball);
-  scene.effects.push_back({"viscosity", {{"nu", 0.005f}}});
-  auto w = make(scene);
-  const uint32_t n = w->particles().size();
-  const double budget = energyBudget(*w, 0.0f);
-  for (int frame = 1; frame <= 20; ++frame) {
-    const StepStatus st = w->advanceTo(frame * 0.05);
-    EXPECT_EQ(st.flags & kNonFinite, 0u);
-    expectSane(*w, n, budget);
-  }
-  // It has landed: nothing is still in free fall from 0.4 m.
-  EXPECT_LT(w->stats().maxSpeed, std::sqrt(2.0 * 9.81 * 0.6));
-}
-
-TEST(Wcsph, FarTooLargeRequestedStepIsCappedAndReported) {
-  SceneDesc scene = damBreak(0.04f);
-  scene.solver.maxTimeStep = 0.5f;
-  auto w = make(scene);
-  const uint32_t n = w->particles().size();
-  const double budget = energyBudget(*w, 0.0f);
-  const StepStatus st = w->step(1.0f);
-  EXPECT_TRUE(st.flags & kDtCapped);
-  EXPECT_LE(st.dt, st.stableDt);
-  EXPECT_LT(st.dt, 0.01f);
-  StepStatus all = w->advanceTo(0.5);
-  EXPECT_TRUE(all.flags & kDtCapped);
-  expectSane(*w, n, budget);
-}
-
-TEST(Wcsph, BothKernelsRunADamBreakWithoutNonFiniteValues) {
-  for (KernelType kernel : {KernelType::CubicSpline, KernelType::WendlandC2}) {
-    SceneDesc scene = damBreak(0.04f);
-    scene.fluid.kernel = kernel;
-    auto w = make(scene);
-    const uint32_t n = w->particles().size();
-    const double budget = energyBudget(*w, 0.0f);
-    const StepStatus st = w->advanceTo(0.3);
-    EXPECT_EQ(st.flags & kNonFinite, 0u) << "kernel " << int(kernel);
-    expectSane(*w, n, budget);
-    EXPECT_GT(w->stats().kineticEnergy, 0.0);
-  }
-}
 
 TEST(Wcsph, MomentumIsConservedWithoutGravityOrColliders) {
   SceneDesc scene = test::blockScene({0, 0, 0}, {0.2f, 0.2f, 0.2f}, 0.02f);
@@ -175,26 +49,6 @@ TEST(Wcsph, MomentumIsConservedWithoutGravityOrColliders) {
   const auto after = momentum();
   // Total |p| of the random field is ~ sqrt(N) m 0.3; the symmetric pressure force keeps the sum to rounding.
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(after[c], before[c], 1e-4) << "axis " << c;
-}
-
-TEST(Wcsph, OneAndTwoThreadsGiveTheSameState) {
-  auto a = make(damBreak(0.04f), 1);
-  auto b = make(damBreak(0.04f), 2);
-  for (int k = 0; k < 150; ++k) {
-    a->step(1.0f);
-    b->step(1.0f);
-  }
-  EXPECT_EQ(a->stateHash(), b->stateHash());
-  EXPECT_EQ(a->time(), b->time());
-}
-
-TEST(Wcsph, TwoWorldsCoexistInOneProcess) {
-  auto a = make(damBreak(0.04f), 1);
-  auto b = make(damBreak(0.05f), 2);
-  a->step(1.0f);
-  b->step(1.0f);
-  EXPECT_NE(a->particles().size(), b->particles().size());
-  EXPECT_NE(a->supportRadius(), b->supportRadius());
 }
 
 TEST(Wcsph, DensityAndForcePassesAtWidthWEqualWidth1) {

@@ -11,7 +11,7 @@
 // over the wall's boundary particles in Akinci's eq. (10) with a mirrored pressure, which in the limit is
 //     a_i = - rho0 (p_i / rho_i^2) grad_x Phi(d(x_i)) = - rho0 (p_i / rho_i^2) Phi'(d) n,
 // pushing the particle away from the wall (Phi' < 0). Near corners the walls' fractions combine as
-// 1 - prod (1 - Phi_k) (see wallTerm in passes/sph_passes.cpp).
+// 1 - prod (1 - Phi_k) (see wallTerm in passes/wall_term.h).
 #pragma once
 
 #include <vector>

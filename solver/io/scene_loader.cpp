@@ -172,8 +172,11 @@ void readFluid(Reader& ioR, const Json& inJ, FluidDesc& ioF) {
 
 void readSolver(Reader& ioR, const Json& inJ, SolverDesc& ioS) {
   const std::string p = "/solver";
-  if (!ioR.object(inJ, p, {"type", "gamma", "speed_of_sound", "cfl", "max_time_step", "min_time_step"})) return;
-  const int t = ioR.choice(inJ, "type", p, {"wcsph"}, false);
+  if (!ioR.object(inJ, p, {"type", "gamma", "speed_of_sound", "cfl", "max_time_step", "min_time_step",
+                           "density_tolerance", "divergence_tolerance", "max_iterations", "warm_start",
+                           "divergence_solve"}))
+    return;
+  const int t = ioR.choice(inJ, "type", p, {"wcsph", "dfsph"}, false);
   if (t >= 0) ioS.type = static_cast<SolverType>(t);
   if (inJ.contains("gamma") && !(inJ["gamma"].is_number_integer()))
     ioR.error(p + "/gamma", "expected an integer in [1, 7], found " + typeName(inJ["gamma"]));
@@ -183,6 +186,13 @@ void readSolver(Reader& ioR, const Json& inJ, SolverDesc& ioS) {
   ioR.number(inJ, "cfl", p, ioS.cfl, 1e-3, 1.0);
   ioR.number(inJ, "max_time_step", p, ioS.maxTimeStep, 1e-7, 1.0);
   ioR.number(inJ, "min_time_step", p, ioS.minTimeStep, 1e-9, 1.0);
+  ioR.number(inJ, "density_tolerance", p, ioS.densityTolerance, 1e-6, 0.1, false,
+             "mean compression the DFSPH density solve stops at, e.g. 0.0005 = 0.05 %");
+  ioR.number(inJ, "divergence_tolerance", p, ioS.divergenceTolerance, 1e-6, 0.1, false,
+             "mean dt (D rho / Dt) / rho0 the DFSPH divergence solve stops at, e.g. 0.002");
+  ioR.integer(inJ, "max_iterations", p, ioS.maxIterations, 1, 10000);
+  ioR.boolean(inJ, "warm_start", p, ioS.warmStart);
+  ioR.boolean(inJ, "divergence_solve", p, ioS.divergenceSolve);
   if (ioS.minTimeStep > ioS.maxTimeStep)
     ioR.error(p + "/min_time_step", "must not exceed max_time_step (" + fmt(ioS.maxTimeStep) + ")");
 }

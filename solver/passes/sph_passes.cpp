@@ -5,41 +5,9 @@
 #include <cmath>
 
 #include "grid/cell_gather.h"
+#include "passes/wall_term.h"
 
 namespace sph {
-namespace {
-
-/// Wall fraction and its gradient at one point. Several walls combine as the fraction of the kernel
-/// *not* left free by any of them, Phi = 1 - prod_k (1 - Phi_k): exact for one wall and for two or three
-/// perpendicular walls through the particle (3/4, 7/8), where a plain sum would count the corner region
-/// twice and over-press fluid along edges, which then climbs them.
-inline float wallTerm(const WallSet& inWalls, float inX, float inY, float inZ, Vec3& outGrad) {
-  outGrad = {0, 0, 0};
-  if (inWalls.prims == nullptr) return 0.0f;
-  constexpr int kMaxNear = 16;
-  float phis[kMaxNear];
-  Vec3 grads[kMaxNear];
-  int near = 0;
-  float freeFraction = 1.0f;
-  for (const Primitive& p : *inWalls.prims) {
-    float d[5];
-    Vec3 n[5];
-    const int count = p.walls(inX, inY, inZ, d, n);
-    for (int k = 0; k < count; ++k) {
-      if (d[k] >= inWalls.h || near == kMaxNear) continue;
-      const float dc = std::max(d[k], 0.0f);
-      phis[near] = inWalls.table->phi(dc);
-      grads[near] = n[k] * inWalls.table->dphi(dc);
-      freeFraction *= 1.0f - phis[near];
-      ++near;
-    }
-  }
-  // grad Phi = sum_k grad Phi_k prod_{l != k} (1 - Phi_l); Phi_k <= 1/2, so the division is safe.
-  for (int k = 0; k < near; ++k) outGrad = outGrad + grads[k] * (freeFraction / (1.0f - phis[k]));
-  return 1.0f - freeFraction;
-}
-
-}  // namespace
 
 template <class F, class K>
 void computeDensity(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const WallSet& inWalls,
@@ -171,6 +139,14 @@ Motion measureMotion(const TaskPool& inPool, const FluidView& inV) {
     out.maxRho = std::max(out.maxRho, m.maxRho);
   }
   return out;
+}
+
+void setAcceleration(const TaskPool& inPool, const FluidView& ioV, Vec3 inG) {
+  inPool.parallelFor(ioV.n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    std::fill(ioV.ax + inBegin, ioV.ax + inEnd, inG.x);
+    std::fill(ioV.ay + inBegin, ioV.ay + inEnd, inG.y);
+    std::fill(ioV.az + inBegin, ioV.az + inEnd, inG.z);
+  });
 }
 
 void integrateVelocity(const TaskPool& inPool, const FluidView& ioV, float inDt) {

@@ -50,6 +50,8 @@ struct Motion {
 };
 Motion measureMotion(const TaskPool& inPool, const FluidView& inV);
 
+/// a_i = g for every particle (the start of DFSPH's non-pressure forces).
+void setAcceleration(const TaskPool& inPool, const FluidView& ioV, Vec3 inG);
 void integrateVelocity(const TaskPool& inPool, const FluidView& ioV, float inDt);
 void integratePosition(const TaskPool& inPool, const FluidView& ioV, float inDt);
 

@@ -14,7 +14,7 @@
 namespace sph {
 
 /// Pressure solver.
-enum class SolverType : uint8_t { Wcsph };
+enum class SolverType : uint8_t { Wcsph, Dfsph };
 
 /// Fluid material and discretisation.
 struct FluidDesc {
@@ -29,9 +29,15 @@ struct SolverDesc {
   SolverType type = SolverType::Wcsph;
   float gamma = 7.0f;           ///< Tait exponent (Becker & Teschner 2007, eq. 7)
   float speedOfSound = 0.0f;    ///< c_s [m/s]; 0 = automatic, 10 x the free-fall speed over the fluid height
-  float cfl = 0.25f;            ///< dt <= cfl * h / (c_s + v_max); 0.4 let corner impacts gain energy
+  float cfl = 0.25f;            ///< dt <= cfl * h / (c_s + v_max) (DFSPH: c_s = 0); 0.4 let WCSPH corner impacts gain energy
   float maxTimeStep = 0.005f;   ///< requested step [s]; capped when stability needs less (reported)
   float minTimeStep = 1e-6f;    ///< below this the step is held and DtBelowMinimum reported
+  // DFSPH only (Bender & Koschier 2017):
+  float densityTolerance = 0.0002f;     ///< eta: mean compression (rho* - rho0) / rho0 the density solve stops at
+  float divergenceTolerance = 0.002f;   ///< eta_v: mean dt (D rho / Dt) / rho0 the divergence solve stops at
+  int maxIterations = 100;              ///< per solve; reaching it is reported (kSolverNotConverged)
+  bool warmStart = true;                ///< start each solve from the last step's pressure
+  bool divergenceSolve = true;          ///< false: density solve only (cheaper, more oscillation)
 };
 
 /// A box of fluid particles on a lattice.

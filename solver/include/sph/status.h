@@ -13,6 +13,7 @@ enum StepFlags : uint32_t {
   kDtBelowMinimum = 1u << 1,  ///< stability asked for less than min_time_step: held at the minimum
   kNonFinite = 1u << 2,       ///< a NaN/inf was found in positions or velocities (particles reset to rest)
   kPenetration = 1u << 3,     ///< particles were projected out of colliders this step
+  kSolverNotConverged = 1u << 4,  ///< a DFSPH solve stopped at max_iterations above its tolerance
 };
 
 /// Result of a step.
@@ -22,11 +23,15 @@ struct StepStatus {
   float stableDt = 0.0f;      ///< largest step stability allowed [s]
   uint32_t projected = 0;     ///< particles pushed out of colliders
   uint32_t nonFinite = 0;     ///< particles with non-finite state
+  // DFSPH (zero for WCSPH); for many steps, iterations are summed and errors are the last step's.
+  uint32_t densityIterations = 0, divergenceIterations = 0;
+  float densityError = 0.0f;      ///< mean predicted compression (rho* - rho0) / rho0 when the density solve stopped
+  float divergenceError = 0.0f;   ///< mean dt (D rho / Dt) / rho0 when the divergence solve stopped
 };
 
 /// Wall-clock milliseconds per stage, accumulated until reset.
 struct StageTimes {
-  double sort = 0, density = 0, pressure = 0, forces = 0, effects = 0, integrate = 0, collide = 0, total = 0;
+  double sort = 0, density = 0, divergence = 0, pressure = 0, forces = 0, effects = 0, integrate = 0, collide = 0, total = 0;
   uint64_t steps = 0;
 };
 

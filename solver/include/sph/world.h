@@ -18,6 +18,7 @@
 #include "effects/effect.h"
 #include "grid/cell_grid.h"
 #include "particles/particle_store.h"
+#include "pressure/dfsph_solver.h"
 #include "sph/scene.h"
 #include "sph/status.h"
 
@@ -73,10 +74,14 @@ class World {
 
  private:
   World(const SceneDesc& inScene, int inThreads);
+  StepStatus stepWcsph(float inMaxDt);
+  StepStatus stepDfsph(float inMaxDt);
   void sortByCell();
   void computeDensityPass();
   void computeForcesPass();
+  void applyNonPressureForces();
   float chooseTimeStep(float inMaxDt, StepStatus& ioStatus);
+  void collidePass(StepStatus& ioStatus);
 
   SceneDesc m_scene;
   TaskPool m_pool;
@@ -85,6 +90,7 @@ class World {
   std::vector<Primitive> m_prims;
   WallKernelTable m_wallTable;
   std::vector<std::unique_ptr<Effect>> m_effects;
+  std::unique_ptr<DfsphSolver> m_dfsph;  ///< only for DFSPH scenes
   ColumnId m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz;
   float m_h = 0, m_cs = 0, m_tait = 0, m_lastDt = 0;
   double m_time = 0;

@@ -1,0 +1,121 @@
+// The neighbour passes of DFSPH (Bender & Koschier 2015, "Divergence-free smoothed particle hydrodynamics";
+// 2017, "Divergence-free SPH for incompressible and viscous fluids"), in the notation of Koschier et al.
+// 2019, sec. 3.3. Both of DFSPH's solvers are Jacobi iterations built from two sums:
+//
+//   densityAndFactor   rho_i   = sum_j m_j W_ij + rho0 Phi_i                       (B&K 2017 eq. 1, walls)
+//                      alpha_i = 1 / (|sum_j m_j grad W_ij + rho0 grad Phi_i|^2 + sum_j |m_j grad W_ij|^2)
+//                                (B&K 2017 eq. 8, the "DFSPH factor" without its rho_i, as SPlisHSPlasH)
+//   densityChange      D rho_i / Dt = sum_j m_j (v_i - v_j) . grad W_ij + rho0 (v_i - v_wall) . grad Phi_i
+//                                (B&K 2017 eq. 9; the wall term is the boundary-particle sum of Akinci
+//                                 2012 integrated in closed form, as the WCSPH density pass does)
+//   pressureVelocity   v_i -= dt [ sum_j m_j (P_i + P_j) grad W_ij + 2 rho0 P_i grad Phi_i ]
+//                                (B&K 2017 eqs. 12 and 14 with P = kappa / rho; the wall mirrors P_i)
+//
+// Walls come from the density pass's wall gradient columns (wgx, wgy, wgz), the same closed-form
+// boundary as WCSPH. Templates over the batch type F and kernel K; each pass hands every particle's sum
+// to a callback, so the solver fuses its per-particle update (the stiffness, the error sum) into the pass.
+#pragma once
+
+#include <array>
+
+#include "grid/cell_gather.h"
+#include "passes/fluid_view.h"
+
+namespace sph {
+
+/// Density, DFSPH factor and neighbour count (including the particle itself) of every particle. The wall
+/// share of density and its gradient must already be in rho's wall part: inWallPhi(i, grad) returns
+/// rho0 * Phi_i and writes rho0 * grad Phi_i. inOut(i, rho, alpha, neighbours).
+template <class F, class K, class Wall, class Out>
+void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const FluidView& inV,
+                           const Wall& inWallPhi, const Out& inOut) {
+  inPool.parallelFor(inV.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    CellGather<F, 1> gather(inGrid, inV.x, inV.y, inV.z, {inV.m});
+    for (uint32_t i = inBegin; i < inEnd;) {
+      const uint32_t groupEnd = gather.gather(i, inEnd);
+      const float* m = gather.col(0);
+      for (; i < groupEnd; ++i) {
+        F rho(0.0f), gx(0.0f), gy(0.0f), gz(0.0f), sq(0.0f), count(0.0f);
+        gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
+          const F r = simd::sqrt(inR2);
+          const F mj = simd::select(inMask, simd::load<F>(m + inK), F(0.0f));
+          rho = simd::fma(mj, inKernel.w(r), rho);
+          // m_j grad W_ij = m_j g(r) x_ij; its squared length is (m_j g r)^2.
+          const F s = mj * inKernel.gradScale(r);
+          gx = simd::fma(s, inDx, gx);
+          gy = simd::fma(s, inDy, gy);
+          gz = simd::fma(s, inDz, gz);
+          sq = simd::fma(s * s, inR2, sq);
+          count += simd::select(inMask, F(1.0f), F(0.0f));
+        });
+        Vec3 wallGrad;
+        const float wallRho = inWallPhi(i, wallGrad);
+        const Vec3 g{simd::reduceAdd(gx) + wallGrad.x, simd::reduceAdd(gy) + wallGrad.y, simd::reduceAdd(gz) + wallGrad.z};
+        const float denom = dot(g, g) + simd::reduceAdd(sq);
+        // A particle with no neighbours cannot be corrected by pressure: factor 0 (SPlisHSPlasH does the same).
+        const float alpha = denom > 1e-6f * inV.m[i] * inV.m[i] / (inGrid.radius() * inGrid.radius()) ? 1.0f / denom : 0.0f;
+        inOut(i, simd::reduceAdd(rho) + wallRho, alpha, simd::reduceAdd(count));
+      }
+    }
+  });
+}
+
+/// D rho_i / Dt for every particle (B&K 2017 eq. 9), against static walls. inOut(i, drho).
+template <class F, class K, class Out>
+void dfsphDensityChange(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, float inRho0,
+                        const FluidView& inV, const Out& inOut) {
+  inPool.parallelFor(inV.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    CellGather<F, 4> gather(inGrid, inV.x, inV.y, inV.z, {inV.m, inV.vx, inV.vy, inV.vz});
+    for (uint32_t i = inBegin; i < inEnd;) {
+      const uint32_t groupEnd = gather.gather(i, inEnd);
+      for (; i < groupEnd; ++i) {
+        const F vxi(inV.vx[i]), vyi(inV.vy[i]), vzi(inV.vz[i]);
+        F sum(0.0f);
+        gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
+          const F s = simd::select(inMask, simd::load<F>(gather.col(0) + inK) * inKernel.gradScale(simd::sqrt(inR2)), F(0.0f));
+          const F dv = simd::fma(vxi - simd::load<F>(gather.col(1) + inK), inDx,
+                                 simd::fma(vyi - simd::load<F>(gather.col(2) + inK), inDy,
+                                           (vzi - simd::load<F>(gather.col(3) + inK)) * inDz));
+          sum = simd::fma(s, dv, sum);
+        });
+        const float wall = inRho0 * (inV.vx[i] * inV.wgx[i] + inV.vy[i] * inV.wgy[i] + inV.vz[i] * inV.wgz[i]);
+        inOut(i, simd::reduceAdd(sum) + wall);
+      }
+    }
+  });
+}
+
+/// v_i -= inDt [ sum_j m_j (P_i + P_j) grad W_ij + 2 rho0 P_i grad Phi_i ] (B&K 2017 eqs. 12, 14).
+template <class F, class K>
+void dfsphPressureVelocity(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, float inRho0, float inDt,
+                           const float* inP, const FluidView& ioV) {
+  // Reads x, m and P of the neighbours and writes only v_i, so v is updated in place.
+  inPool.parallelFor(ioV.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    CellGather<F, 2> gather(inGrid, ioV.x, ioV.y, ioV.z, {ioV.m, inP});
+    for (uint32_t i = inBegin; i < inEnd;) {
+      const uint32_t groupEnd = gather.gather(i, inEnd);
+      for (; i < groupEnd; ++i) {
+        const F pi(inP[i]);
+        F ax(0.0f), ay(0.0f), az(0.0f);
+        gather.forEachChunk(ioV.x[i], ioV.y[i], ioV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
+          const F s = simd::select(
+              inMask, simd::load<F>(gather.col(0) + inK) * (pi + simd::load<F>(gather.col(1) + inK)) *
+                          inKernel.gradScale(simd::sqrt(inR2)),
+              F(0.0f));
+          ax = simd::fma(s, inDx, ax);
+          ay = simd::fma(s, inDy, ay);
+          az = simd::fma(s, inDz, az);
+        });
+        // Pressure mirroring (Akinci et al. 2012; Koschier et al. 2019 sec. 5.1): the wall holds p_i, so its
+        // term is P_i + P_i. With P_i alone, uniform pressure pushed the first layer into the wall (every
+        // wall particle was projected out each step and the fluid there ran 1 % over rho0, measured).
+        const float wall = 2.0f * inRho0 * inP[i];
+        ioV.vx[i] -= inDt * (simd::reduceAdd(ax) + wall * ioV.wgx[i]);
+        ioV.vy[i] -= inDt * (simd::reduceAdd(ay) + wall * ioV.wgy[i]);
+        ioV.vz[i] -= inDt * (simd::reduceAdd(az) + wall * ioV.wgz[i]);
+      }
+    }
+  });
+}
+
+}  // namespace sph

@@ -1,0 +1,41 @@
+// wallTerm: the walls' share of a particle's density and its gradient, for both pressure solvers.
+#pragma once
+
+#include <algorithm>
+
+#include "passes/sph_passes.h"
+
+namespace sph {
+
+/// Wall fraction and its gradient at one point. Several walls combine as the fraction of the kernel
+/// *not* left free by any of them, Phi = 1 - prod_k (1 - Phi_k): exact for one wall and for two or three
+/// perpendicular walls through the particle (3/4, 7/8), where a plain sum would count the corner region
+/// twice and over-press fluid along edges, which then climbs them.
+inline float wallTerm(const WallSet& inWalls, float inX, float inY, float inZ, Vec3& outGrad) {
+  outGrad = {0, 0, 0};
+  if (inWalls.prims == nullptr) return 0.0f;
+  constexpr int kMaxNear = 16;
+  float phis[kMaxNear];
+  Vec3 grads[kMaxNear];
+  int near = 0;
+  float freeFraction = 1.0f;
+  for (const Primitive& p : *inWalls.prims) {
+    float d[5];
+    Vec3 n[5];
+    const int count = p.walls(inX, inY, inZ, d, n);
+    for (int k = 0; k < count; ++k) {
+      if (d[k] >= inWalls.h || near == kMaxNear) continue;
+      const float dc = std::max(d[k], 0.0f);
+      phis[near] = inWalls.table->phi(dc);
+      grads[near] = n[k] * inWalls.table->dphi(dc);
+      freeFraction *= 1.0f - phis[near];
+      ++near;
+    }
+  }
+  // grad Phi = sum_k grad Phi_k prod_{l != k} (1 - Phi_l); Phi_k <= 1/2, so the division is safe.
+  for (int k = 0; k < near; ++k) outGrad = outGrad + grads[k] * (freeFraction / (1.0f - phis[k]));
+  return 1.0f - freeFraction;
+}
+
+
+}  // namespace sph

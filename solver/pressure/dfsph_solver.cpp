@@ -1,0 +1,139 @@
+// DFSPH's divergence and density solves (see dfsph_solver.h for the scheme and its sources).
+#include "pressure/dfsph_solver.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "passes/dfsph_passes.h"
+#include "passes/wall_term.h"
+
+namespace sph {
+
+DfsphSolver::DfsphSolver(ParticleStore& ioStore, const SolverDesc& inDesc, float inExpectedNeighbours)
+    : m_desc(inDesc),
+      // SPlisHSPlasH skips the divergence solve below 20 of ~33 neighbours in 3D (a surface particle's
+      // divergence is not a compression); the same fraction of a full neighbourhood here.
+      m_minNeighbours(0.6f * inExpectedNeighbours) {
+  m_alpha = ioStore.addColumn("dfsph_alpha", ColumnKind::Float, Persistence::Scratch);
+  m_neighbours = ioStore.addColumn("dfsph_neighbours", ColumnKind::Float, Persistence::Scratch);
+  m_delta = ioStore.addColumn("dfsph_delta", ColumnKind::Float, Persistence::Scratch);
+  m_kappa = ioStore.addColumn("dfsph_kappa", ColumnKind::Float, Persistence::Persistent);
+  m_kappaV = ioStore.addColumn("dfsph_kappa_v", ColumnKind::Float, Persistence::Persistent);
+}
+
+void DfsphSolver::computeDensityAndFactor(const DfsphContext& inCtx, ParticleStore& ioStore) {
+  using F = simd::FloatW;
+  const FluidView& v = inCtx.view;
+  float* alpha = ioStore.floats(m_alpha);
+  float* count = ioStore.floats(m_neighbours);
+  const WallSet& walls = inCtx.walls;
+  auto wall = [&](uint32_t inI, Vec3& outGrad) {
+    Vec3 grad;
+    const float phi = wallTerm(walls, v.x[inI], v.y[inI], v.z[inI], grad);
+    v.wgx[inI] = grad.x;
+    v.wgy[inI] = grad.y;
+    v.wgz[inI] = grad.z;
+    outGrad = grad * walls.rho0;
+    return walls.rho0 * phi;
+  };
+  auto out = [&](uint32_t inI, float inRho, float inAlpha, float inCount) {
+    v.rho[inI] = inRho;
+    alpha[inI] = inAlpha;
+    count[inI] = inCount;
+    v.vol[inI] = v.m[inI] / inRho;
+  };
+  if (inCtx.kernel == KernelType::CubicSpline) {
+    dfsphDensityAndFactor<F>(inCtx.pool, inCtx.grid, CubicSpline(inCtx.grid.radius()), v, wall, out);
+  } else {
+    dfsphDensityAndFactor<F>(inCtx.pool, inCtx.grid, WendlandC2(inCtx.grid.radius()), v, wall, out);
+  }
+}
+
+template <class K>
+SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore, const K& inKernel, float inDt,
+                               bool inDivergence) {
+  using F = simd::FloatW;
+  const FluidView& v = inCtx.view;
+  const float* alpha = ioStore.floats(m_alpha);
+  const float* count = ioStore.floats(m_neighbours);
+  float* delta = ioStore.floats(m_delta);
+  float* stored = ioStore.floats(inDivergence ? m_kappaV : m_kappa);
+  const float rho0 = inCtx.walls.rho0;
+  const float dt = inDt, invDt = 1.0f / inDt, invDt2 = invDt * invDt;
+  const float minNeighbours = m_minNeighbours;
+  const uint32_t n = v.n;
+  const bool warm = m_desc.warmStart;
+  const auto takesPart = [&](uint32_t inI) { return !inDivergence || count[inI] >= minNeighbours; };
+
+  // The source term of particle i under the current velocities: the predicted compression
+  // rho* - rho0 = rho - rho0 + dt D rho / Dt, or dt D rho / Dt for the divergence solve.
+  const auto sourceOf = [&](uint32_t inI, float inDrho) {
+    if (!takesPart(inI)) return 0.0f;
+    return inDivergence ? dt * inDrho : v.rho[inI] - rho0 + dt * inDrho;
+  };
+  // P, the pressure of this solve (p / rho^2). Warm start (B&K 2017 sec. 4.3, as SPlisHSPlasH applies
+  // it): particles that the current velocities compress start from half their last pressure, the rest
+  // from zero. The half, and the restriction to compressed particles, let pressure that is no longer
+  // needed decay; the iterations below only add pressure, so without them it would only ever grow.
+  // The divergence solve stores P dt, since the velocity it removes per step does not depend on dt.
+  std::vector<float>& pressure = m_pressure;
+  pressure.assign(n, 0.0f);
+  if (warm) {
+    dfsphDensityChange<F>(inCtx.pool, inCtx.grid, inKernel, rho0, v, [&](uint32_t inI, float inDrho) {
+      const float last = inDivergence ? stored[inI] * invDt : stored[inI];
+      pressure[inI] = sourceOf(inI, inDrho) > 0.0f ? 0.5f * last : 0.0f;
+      delta[inI] = pressure[inI];
+    });
+    dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, dt, delta, v);
+  }
+
+  const int minIterations = inDivergence ? 1 : 2;
+  const float tolerance = inDivergence ? m_desc.divergenceTolerance : m_desc.densityTolerance;
+  std::vector<double> blockError(TaskPool::blockCount(n, kPassBlock));
+  SolveReport report;
+  for (;;) {
+    std::fill(blockError.begin(), blockError.end(), 0.0);
+    // Each particle's increment is its remaining compression over its factor (B&K 2017 eq. 11);
+    // an expanded particle adds nothing (the clamp rho* >= rho0 that keeps a free surface free).
+    auto source = [&](uint32_t inI, float inDrho) {
+      const float sPos = std::max(sourceOf(inI, inDrho), 0.0f);
+      delta[inI] = sPos * alpha[inI] * invDt2;
+      blockError[inI / kPassBlock] += sPos;
+    };
+    dfsphDensityChange<F>(inCtx.pool, inCtx.grid, inKernel, rho0, v, source);
+    double sum = 0;
+    for (const double e : blockError) sum += e;
+    report.error = n > 0 ? static_cast<float>(sum / (double(n) * rho0)) : 0.0f;
+    if ((report.iterations >= minIterations && report.error <= tolerance) || report.iterations >= m_desc.maxIterations)
+      break;
+    dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, dt, delta, v);
+    inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+      for (uint32_t i = inBegin; i < inEnd; ++i) pressure[i] += delta[i];
+    });
+    ++report.iterations;
+  }
+
+  // Keep P for the next step's warm start; the density solve also reports the pressure p = P rho^2.
+  inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      stored[i] = inDivergence ? pressure[i] * dt : pressure[i];
+      if (!inDivergence) {
+        v.p[i] = pressure[i] * v.rho[i] * v.rho[i];
+        v.pOverRho2[i] = pressure[i];
+      }
+    }
+  });
+  return report;
+}
+
+SolveReport DfsphSolver::solveDivergence(const DfsphContext& inCtx, ParticleStore& ioStore, float inDt) {
+  if (inCtx.kernel == KernelType::CubicSpline) return solve(inCtx, ioStore, CubicSpline(inCtx.grid.radius()), inDt, true);
+  return solve(inCtx, ioStore, WendlandC2(inCtx.grid.radius()), inDt, true);
+}
+
+SolveReport DfsphSolver::solveDensity(const DfsphContext& inCtx, ParticleStore& ioStore, float inDt) {
+  if (inCtx.kernel == KernelType::CubicSpline) return solve(inCtx, ioStore, CubicSpline(inCtx.grid.radius()), inDt, false);
+  return solve(inCtx, ioStore, WendlandC2(inCtx.grid.radius()), inDt, false);
+}
+
+}  // namespace sph

@@ -1,0 +1,115 @@
+// DFSPH (Bender & Koschier 2015, 2017): incompressibility at large steps, bounded divergence, momentum.
+// The hard cases it shares with WCSPH are in hard_cases_test.cpp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "physics_checks.h"
+
+namespace sph {
+namespace {
+
+using test::energyBudget;
+using test::expectSane;
+using test::make;
+
+SceneDesc tank(SolverType inSolver) {
+  SceneDesc scene = test::blockScene({0, 0, 0}, {0.3f, 0.3f, 0.3f}, 0.02f);
+  scene.colliders.push_back(test::openBox({0, 0, 0}, {0.3f, 0.3f, 0.6f}, 0.04f));
+  scene.effects.push_back({"viscosity", {{"nu", 0.005f}}});
+  scene.solver.type = inSolver;
+  return scene;
+}
+
+TEST(Dfsph, StillTankStaysWithinPointOnePercentAtFourTimesTheWcsphStep) {
+  // The step WCSPH needs here: its own stable step on the same tank.
+  auto wc = make(tank(SolverType::Wcsph));
+  const float wcsphDt = wc->step(1.0f).stableDt;
+  ASSERT_GT(wcsphDt, 0.0f);
+
+  SceneDesc scene = tank(SolverType::Dfsph);
+  // 2 ms is ~5x WCSPH's step. The mean error grows with the step (the density solve's prediction is
+  // first order in dt): 0.04-0.06 % at 2 ms, 0.1-0.2 % at 5 ms on this tank (measured).
+  scene.solver.maxTimeStep = 2e-3f;
+  auto w = make(scene);
+  const uint32_t n = w->particles().size();
+  const double budget = energyBudget(*w, 0.0f);
+  float worstLate = 0.0f;
+  for (int k = 1; k <= 400; ++k) {
+    const StepStatus st = w->step(1.0f);
+    EXPECT_EQ(st.flags & kNonFinite, 0u);
+    EXPECT_GE(st.dt, 4.0f * wcsphDt) << "step " << k << ": WCSPH's stable step is " << wcsphDt;
+    if (k % 10 == 0) expectSane(*w, n, budget);
+    if (k > 150) worstLate = std::max(worstLate, w->stats().meanDensityError);
+  }
+  EXPECT_LE(worstLate, 0.001f) << "mean compression after settling";
+  EXPECT_GT(w->stats().meanDensityError, 0.0f) << "a tank under gravity must be somewhat compressed";
+}
+
+TEST(Dfsph, DivergenceErrorStaysBoundedDuringADamBreak) {
+  SceneDesc scene = test::damBreak(0.04f);
+  scene.solver.type = SolverType::Dfsph;
+  auto w = make(scene);
+  const uint32_t n = w->particles().size();
+  const double budget = energyBudget(*w, 0.0f);
+  uint32_t divIterations = 0;
+  for (int k = 0; k < 150; ++k) {
+    const StepStatus st = w->step(1.0f);
+    EXPECT_EQ(st.flags & kSolverNotConverged, 0u) << "step " << k;
+    if (k > 0) {
+      EXPECT_LE(st.divergenceError, scene.solver.divergenceTolerance) << "step " << k;
+    }
+    EXPECT_LE(st.densityError, scene.solver.densityTolerance) << "step " << k;
+    divIterations += st.divergenceIterations;
+  }
+  EXPECT_GE(divIterations, 149u) << "the divergence solve must run every step after the first";
+  expectSane(*w, n, budget);
+}
+
+TEST(Dfsph, MomentumIsConservedWithoutGravityOrColliders) {
+  SceneDesc scene = test::blockScene({0, 0, 0}, {0.2f, 0.2f, 0.2f}, 0.02f);
+  scene.gravity = {0, 0, 0};
+  scene.solver.type = SolverType::Dfsph;
+  auto w = make(scene);
+  ParticleStore& s = w->particles();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  for (uint32_t i = 0; i < s.size(); ++i) {
+    s.floats(ParticleStore::kVelX)[i] = u(rng);
+    s.floats(ParticleStore::kVelY)[i] = u(rng);
+    s.floats(ParticleStore::kVelZ)[i] = u(rng);
+  }
+  auto momentum = [&](int inAxis) {
+    const ColumnId c = inAxis == 0 ? ParticleStore::kVelX : inAxis == 1 ? ParticleStore::kVelY : ParticleStore::kVelZ;
+    double p = 0;
+    for (uint32_t i = 0; i < s.size(); ++i) p += double(s.floats(ParticleStore::kMass)[i]) * s.floats(c)[i];
+    return p;
+  };
+  const double before[3] = {momentum(0), momentum(1), momentum(2)};
+  uint32_t iterations = 0;
+  for (int k = 0; k < 50; ++k) iterations += w->step(1e-3f).densityIterations;
+  EXPECT_GT(iterations, 0u) << "the random field compresses the block, so the density solve must work";
+  // Both solves apply pairwise-antisymmetric velocity changes m_j (P_i + P_j) grad W_ij.
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(momentum(c), before[c], 1e-4) << "axis " << c;
+}
+
+TEST(DfsphHeavy, DamBreakRunsToRest) {
+  SceneDesc scene = test::damBreak(0.025f);
+  scene.solver.type = SolverType::Dfsph;
+  auto w = make(scene);
+  const uint32_t n = w->particles().size();
+  const double budget = energyBudget(*w, 0.0f);
+  double peak = 0;
+  for (int frame = 1; frame <= 40; ++frame) {
+    w->advanceTo(frame * 0.1);
+    expectSane(*w, n, budget);
+    peak = std::max(peak, w->stats().kineticEnergy);
+  }
+  EXPECT_GT(peak, 0.05 * budget) << "the column never collapsed";
+  EXPECT_LT(w->stats().kineticEnergy, 0.02 * peak) << "still sloshing after 4 s";
+  EXPECT_LT(w->stats().meanDensityError, 0.002f);
+}
+
+}  // namespace
+}  // namespace sph

@@ -1,0 +1,65 @@
+// Shared checks for the physics tests: every hard case asserts no NaN or infinity, particle count
+// conserved, no particle inside a collider (closer than the particle radius s/2) or outside the tank, and
+// kinetic energy bounded by the potential energy available.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "sph/world.h"
+#include "test_scenes.h"
+
+namespace sph::test {
+
+inline std::unique_ptr<World> make(const SceneDesc& inScene, int inThreads = 2) {
+  auto w = World::create(inScene, inThreads);
+  EXPECT_TRUE(w.ok()) << w.message();
+  return w.ok() ? std::move(w.value()) : nullptr;
+}
+
+/// The invariants every hard case must keep.
+inline void expectSane(const World& inW, uint32_t inCount, double inMaxKinetic) {
+  const ParticleStore& s = inW.particles();
+  ASSERT_EQ(s.size(), inCount) << "particles were lost or created";
+  const float r = 0.5f * inW.scene().fluid.spacing;
+  for (uint32_t i = 0; i < s.size(); ++i) {
+    const float x = s.floats(ParticleStore::kPosX)[i], y = s.floats(ParticleStore::kPosY)[i],
+                z = s.floats(ParticleStore::kPosZ)[i];
+    ASSERT_TRUE(std::isfinite(x) && std::isfinite(y) && std::isfinite(z)) << "particle " << i;
+    ASSERT_TRUE(std::isfinite(s.floats(ParticleStore::kVelX)[i]) && std::isfinite(s.floats(ParticleStore::kVelZ)[i]));
+    for (const Primitive& p : inW.primitives()) {
+      Vec3 n;
+      ASSERT_GE(p.distance(x, y, z, n), r * (1.0f - 1e-3f)) << "particle " << i << " inside a collider at (" << x
+                                                            << ", " << y << ", " << z << ")";
+      if (p.kind == Primitive::Kind::OpenBox) {
+        ASSERT_TRUE(x > p.a.x && x < p.b.x && y > p.a.y && y < p.b.y && z > p.a.z) << "particle " << i << " left the tank";
+      }
+    }
+  }
+  EXPECT_LE(inW.stats().kineticEnergy, inMaxKinetic);
+}
+
+/// Potential energy available to a scene: total mass x g x (fluid top - tank floor), plus initial KE.
+inline double energyBudget(const World& inW, float inFloorZ) {
+  double e = 0;
+  const ParticleStore& s = inW.particles();
+  const float g = length(inW.scene().gravity);
+  for (uint32_t i = 0; i < s.size(); ++i) {
+    const float* v[] = {s.floats(ParticleStore::kVelX), s.floats(ParticleStore::kVelY), s.floats(ParticleStore::kVelZ)};
+    const float m = s.floats(ParticleStore::kMass)[i];
+    e += m * g * (s.floats(ParticleStore::kPosZ)[i] - inFloorZ) + 0.5 * m * (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]);
+  }
+  return e;
+}
+
+inline SceneDesc damBreak(float inSpacing) {
+  SceneDesc s = test::blockScene({0, 0, 0}, {0.2f, 0.2f, 0.4f}, inSpacing);
+  s.colliders.push_back(test::openBox({0, 0, 0}, {0.8f, 0.2f, 1.2f}, 2.0f * inSpacing));
+  s.effects.push_back({"viscosity", {{"nu", 0.005f}}});
+  return s;
+}
+
+
+}  // namespace sph::test
