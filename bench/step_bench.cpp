@@ -1,5 +1,6 @@
-// WCSPH step benchmarks: one whole step at N = 10k, 100k, 1M on 1 and 2 threads, with the per-stage split
-// (sort, density, pressure, forces, effects, integrate, collide) as counters in ms per step; and the cost
+// WCSPH and DFSPH step benchmarks: one whole step at N = 10k, 100k, 1M on 1 and 2 threads, with the per-stage split
+// (sort, density, pressure, forces, effects, integrate, collide) as counters in ms per step, the step
+// size, wall time per simulated time and DFSPH's iteration counts; and the cost
 // of optional effects, including "none" (an unlisted effect costs nothing: same time, fewer bytes).
 //
 // The scene: a dam-break column (2 : 1 : 1 block at spacing 1 cm) in an open box, advanced 20 steps
@@ -14,8 +15,9 @@
 namespace sph::bench {
 namespace {
 
-SceneDesc damBreakScene(uint32_t inN, std::vector<EffectDesc> inEffects, KernelType inKernel = KernelType::CubicSpline) {
+SceneDesc damBreakScene(uint32_t inN, std::vector<EffectDesc> inEffects, KernelType inKernel, SolverType inSolver) {
   SceneDesc s;
+  s.solver.type = inSolver;
   s.fluid.kernel = inKernel;
   s.name = "bench_dam_break";
   const float spacing = 0.01f;
@@ -34,9 +36,9 @@ SceneDesc damBreakScene(uint32_t inN, std::vector<EffectDesc> inEffects, KernelT
 }
 
 void runStep(benchmark::State& ioState, std::vector<EffectDesc> inEffects,
-             KernelType inKernel = KernelType::CubicSpline) {
+             KernelType inKernel = KernelType::CubicSpline, SolverType inSolver = SolverType::Wcsph) {
   const uint32_t n = static_cast<uint32_t>(ioState.range(0));
-  auto created = World::create(damBreakScene(n, std::move(inEffects), inKernel), static_cast<int>(ioState.range(1)));
+  auto created = World::create(damBreakScene(n, std::move(inEffects), inKernel, inSolver), static_cast<int>(ioState.range(1)));
   if (!created) {
     ioState.SkipWithError(created.message().c_str());
     return;
@@ -44,12 +46,24 @@ void runStep(benchmark::State& ioState, std::vector<EffectDesc> inEffects,
   World& w = *created.value();
   for (int k = 0; k < 20; ++k) w.step(1.0f);
   w.resetStageTimes();
-  for (auto _ : ioState) w.step(1.0f);
+  double simulated = 0, densityIt = 0, divergenceIt = 0;
+  for (auto _ : ioState) {
+    const StepStatus st = w.step(1.0f);
+    simulated += st.dt;
+    densityIt += st.densityIterations;
+    divergenceIt += st.divergenceIterations;
+  }
   const StageTimes& t = w.stageTimes();
   const double steps = std::max<double>(1, double(t.steps));
   ioState.counters["particles"] = w.particles().size();
   ioState.counters["ns_per_particle_step"] = 1e6 * t.total / steps / w.particles().size();
+  ioState.counters["dt_ms"] = 1e3 * simulated / steps;
+  // Wall milliseconds per simulated millisecond: what a step's size buys (DFSPH's steps are larger).
+  ioState.counters["wall_per_sim"] = simulated > 0 ? 1e-3 * t.total / simulated : 0.0;
+  ioState.counters["density_iters"] = densityIt / steps;
+  ioState.counters["divergence_iters"] = divergenceIt / steps;
   ioState.counters["sort_ms"] = t.sort / steps;
+  ioState.counters["divergence_ms"] = t.divergence / steps;
   ioState.counters["density_ms"] = t.density / steps;
   ioState.counters["pressure_ms"] = t.pressure / steps;
   ioState.counters["forces_ms"] = t.forces / steps;
@@ -62,6 +76,9 @@ void runStep(benchmark::State& ioState, std::vector<EffectDesc> inEffects,
 void BM_WcsphStep(benchmark::State& ioState) { runStep(ioState, {{"viscosity", {{"nu", 0.002f}}}}); }
 void BM_WcsphStepWendland(benchmark::State& ioState) {
   runStep(ioState, {{"viscosity", {{"nu", 0.002f}}}}, KernelType::WendlandC2);
+}
+void BM_DfsphStep(benchmark::State& ioState) {
+  runStep(ioState, {{"viscosity", {{"nu", 0.002f}}}}, KernelType::CubicSpline, SolverType::Dfsph);
 }
 void BM_WcsphStepNoEffects(benchmark::State& ioState) { runStep(ioState, {}); }
 void BM_WcsphStepXsph(benchmark::State& ioState) { runStep(ioState, {{"xsph", {}}}); }
@@ -86,6 +103,7 @@ void effectSizes(benchmark::internal::Benchmark* ioB) {
 }
 
 BENCHMARK(BM_WcsphStep)->Apply(sizes);
+BENCHMARK(BM_DfsphStep)->Apply(sizes);
 BENCHMARK(BM_WcsphStepWendland)->Apply(effectSizes);
 BENCHMARK(BM_WcsphStepNoEffects)->Apply(effectSizes);
 BENCHMARK(BM_WcsphStepXsph)->Apply(effectSizes);

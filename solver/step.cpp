@@ -216,6 +216,7 @@ StepStatus World::stepDfsph(float inMaxDt) {
   if (s.divergenceSolve && m_lastDt > 0.0f) {
     const SolveReport r = m_dfsph->solveDivergence(ctx, m_store, m_lastDt);
     status.divergenceIterations = static_cast<uint32_t>(r.iterations);
+    m_divergenceIterations += status.divergenceIterations;
     status.divergenceError = r.error;
     if (r.error > s.divergenceTolerance) status.flags |= kSolverNotConverged;
   }
@@ -236,6 +237,7 @@ StepStatus World::stepDfsph(float inMaxDt) {
   // 7. Constant density (B&K 2017 sec. 4.1): correct v* so that the step ends at rho0.
   const SolveReport r = m_dfsph->solveDensity(ctx, m_store, dt);
   status.densityIterations = static_cast<uint32_t>(r.iterations);
+  m_densityIterations += status.densityIterations;
   status.densityError = r.error;
   if (r.error > s.densityTolerance) status.flags |= kSolverNotConverged;
   timer.lap(t.pressure);

@@ -105,6 +105,8 @@ FrameStats World::stats() const {
   st.time = m_time;
   st.steps = m_steps;
   st.dt = m_lastDt;
+  st.densityIterations = m_densityIterations;
+  st.divergenceIterations = m_divergenceIterations;
   const uint32_t n = m_store.size();
   st.particles = n;
   if (n == 0) return st;

@@ -50,15 +50,17 @@ Result<bool> StatsCsv::open(const std::string& inPath) {
   if (m_file == nullptr) return Errors{inPath + ": cannot write (" + std::strerror(errno) + "); check --out"};
   std::fprintf(m_file,
                "time,particles,kinetic_energy,max_density_error,mean_density_error,max_speed,dt,steps,"
-               "surge_front,column_height\n");
+               "surge_front,column_height,density_iterations,divergence_iterations\n");
   return true;
 }
 
 void StatsCsv::write(const FrameStats& inS) {
   if (m_file == nullptr) return;
-  std::fprintf(m_file, "%.6f,%u,%.9g,%.6g,%.6g,%.6g,%.6g,%llu,%.6g,%.6g\n", inS.time, inS.particles,
+  std::fprintf(m_file, "%.6f,%u,%.9g,%.6g,%.6g,%.6g,%.6g,%llu,%.6g,%.6g,%llu,%llu\n", inS.time, inS.particles,
                inS.kineticEnergy, inS.maxDensityError, inS.meanDensityError, inS.maxSpeed, inS.dt,
-               static_cast<unsigned long long>(inS.steps), inS.surgeFront, inS.columnHeight);
+               static_cast<unsigned long long>(inS.steps), inS.surgeFront, inS.columnHeight,
+               static_cast<unsigned long long>(inS.densityIterations),
+               static_cast<unsigned long long>(inS.divergenceIterations));
   std::fflush(m_file);
 }
 

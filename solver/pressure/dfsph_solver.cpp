@@ -75,12 +75,21 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   // it): particles that the current velocities compress start from half their last pressure, the rest
   // from zero. The half, and the restriction to compressed particles, let pressure that is no longer
   // needed decay; the iterations below only add pressure, so without them it would only ever grow.
-  // The divergence solve stores P dt, since the velocity it removes per step does not depend on dt.
+  // Across a change of step the last P is scaled by min(1, (dt_last / dt)^k), k = 2 (density) or 1
+  // (divergence): the part of P that removes a compression scales so (SPlisHSPlasH stores P dt^k), but
+  // that scaling would raise P when the step shrinks, which is exactly when an impact is under way.
+  // Measured on dam breaks: P alone let a short step (landing on a frame time) hand the next, longer
+  // step its pressure in full (17 J gained in 40 ms, particles at 24 m/s); P dt^2 alone flung fluid over
+  // the tank's 1.2 m walls when the step shrank at impact. The capped scale does neither.
+  float& lastDt = inDivergence ? m_lastDivergenceDt : m_lastDensityDt;
+  const float ratio = lastDt > 0.0f ? std::min(1.0f, lastDt / dt) : 0.0f;
+  const float warmScale = inDivergence ? ratio : ratio * ratio;
+  lastDt = dt;
   std::vector<float>& pressure = m_pressure;
   pressure.assign(n, 0.0f);
   if (warm) {
     dfsphDensityChange<F>(inCtx.pool, inCtx.grid, inKernel, rho0, v, [&](uint32_t inI, float inDrho) {
-      const float last = inDivergence ? stored[inI] * invDt : stored[inI];
+      const float last = stored[inI] * warmScale;
       pressure[inI] = sourceOf(inI, inDrho) > 0.0f ? 0.5f * last : 0.0f;
       delta[inI] = pressure[inI];
     });
@@ -116,7 +125,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   // Keep P for the next step's warm start; the density solve also reports the pressure p = P rho^2.
   inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     for (uint32_t i = inBegin; i < inEnd; ++i) {
-      stored[i] = inDivergence ? pressure[i] * dt : pressure[i];
+      stored[i] = pressure[i];
       if (!inDivergence) {
         v.p[i] = pressure[i] * v.rho[i] * v.rho[i];
         v.pOverRho2[i] = pressure[i];

@@ -61,7 +61,8 @@ class DfsphSolver {
   SolverDesc m_desc;
   float m_minNeighbours = 0.0f;
   ColumnId m_alpha, m_neighbours, m_delta;   // scratch: factor, count, this iteration's pressure increment
-  ColumnId m_kappa, m_kappaV;                // persistent: accumulated P (density), P dt (divergence)
+  ColumnId m_kappa, m_kappaV;                // persistent: last P of the density and divergence solves
+  float m_lastDensityDt = 0.0f, m_lastDivergenceDt = 0.0f;  // the steps they were solved for
   std::vector<float> m_pressure;             // this solve's P, reused across steps
 };
 

@@ -36,6 +36,7 @@ struct FrameStats {
   uint64_t steps = 0;
   float surgeFront = 0;           ///< max x of the fluid minus the first block's min x [m]
   float columnHeight = 0;         ///< max z near the first block's min-x wall minus its min z [m]
+  uint64_t densityIterations = 0, divergenceIterations = 0;  ///< DFSPH iterations since creation
 };
 
 /// One SPH simulation.
@@ -95,6 +96,7 @@ class World {
   float m_h = 0, m_cs = 0, m_tait = 0, m_lastDt = 0;
   double m_time = 0;
   uint64_t m_steps = 0;
+  uint64_t m_densityIterations = 0, m_divergenceIterations = 0;
   StageTimes m_times;
 };
 
