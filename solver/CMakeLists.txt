@@ -6,6 +6,7 @@ add_library(sph_solver STATIC
   grid/counting_sort.cpp
   grid/cell_grid.cpp
   colliders/collider.cpp
+  colliders/mesh_sdf.cpp
   passes/sph_passes.cpp
   pressure/dfsph_solver.cpp
   effects/effect_registry.cpp

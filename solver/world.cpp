@@ -32,7 +32,9 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
   w->m_wgx = w->m_store.addColumn("wall_grad_x", ColumnKind::Float, Persistence::Scratch);
   w->m_wgy = w->m_store.addColumn("wall_grad_y", ColumnKind::Float, Persistence::Scratch);
   w->m_wgz = w->m_store.addColumn("wall_grad_z", ColumnKind::Float, Persistence::Scratch);
-  w->m_prims = buildPrimitives(inScene.colliders);
+  auto prims = buildPrimitives(inScene.colliders, f.spacing, w->m_h);
+  if (!prims) return prims.errors();
+  w->m_prims = std::move(prims.value());
   if (!w->m_prims.empty()) w->m_wallTable = WallKernelTable(f.kernel, w->m_h, f.spacing);
 
   for (std::size_t k = 0; k < inScene.effects.size(); ++k) {

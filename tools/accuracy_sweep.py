@@ -39,8 +39,8 @@ MARTIN_MOYCE_SURGE = [(0.41, 1.11), (0.84, 1.22), (1.19, 1.44), (1.43, 1.67), (1
 G = 9.81
 RHO0 = 1000.0
 # A run slower than this (e.g. DFSPH with the same-cell shortcut, whose starved neighbourhoods never
-# converge) is stopped and reported as failed, so the default sweep stays under 10 minutes.
-RUN_LIMIT_S = 60
+# converge) is stopped and reported as failed, so the default sweep stays well under 10 minutes.
+RUN_LIMIT_S = 30
 
 
 def tank_scene(s, duration):
@@ -186,7 +186,7 @@ def plot(out_dir, name, title, ylabel, results, key):
     script = f"""
 set terminal pngcairo size 1100,700 font ",10"
 set output "{png}"
-set title "{title}"
+set title "{title}" noenhanced
 set xlabel "wall seconds per simulated second (2 threads)"
 set ylabel "{ylabel}"
 set logscale xy
@@ -279,7 +279,7 @@ def main():
             w.writerow(r)
     plot(args.out, "tank_pressure", "Hydrostatic tank: pressure error against cost", "mean |p - rho g h| / (rho g H)",
          results, "tank_pressure")
-    plot(args.out, "dam_surge", "Dam break: surge front against Martin & Moyce (1952)", "RMS error of Z = x / a",
+    plot(args.out, "dam_surge", "Dam break: surge front against Martin and Moyce (1952)", "RMS error of Z = x / a",
          results, "dam_rms")
     machine = os.environ.get("SWEEP_MACHINE", "this machine")
     cmd = "tools/accuracy_sweep.py" + (" --full" if args.full else "")

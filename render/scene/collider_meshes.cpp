@@ -45,6 +45,13 @@ std::vector<IndexedMesh> colliderMeshes(const std::vector<Primitive>& inPrims, f
         out.push_back(m);
         break;
       }
+      case Primitive::Kind::Mesh: {
+        IndexedMesh m = *p.surface;
+        for (Vec3& v : m.positions) v = p.a + p.rx * v.x + p.ry * v.y + p.rz * v.z;
+        for (Vec3& n : m.normals) n = p.rx * n.x + p.ry * n.y + p.rz * n.z;
+        out.push_back(std::move(m));
+        break;
+      }
       case Primitive::Kind::Ball: {
         const Icosphere ico = makeIcosphere(4);
         IndexedMesh m;

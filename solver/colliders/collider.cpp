@@ -1,6 +1,8 @@
 // Primitive distances, the wall-kernel table, and collider expansion (see collider.h).
 #include "colliders/collider.h"
 
+#include "io/stl_loader.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -40,6 +42,13 @@ float Primitive::distance(float inX, float inY, float inZ, Vec3& outN) const {
     case Kind::HalfSpace:
       outN = b;
       return (inX - a.x) * b.x + (inY - a.y) * b.y + (inZ - a.z) * b.z;
+    case Kind::Mesh: {
+      const Vec3 d{inX - a.x, inY - a.y, inZ - a.z};
+      Vec3 n;
+      const float dist = mesh->distance({dot(d, rx), dot(d, ry), dot(d, rz)}, n);
+      outN = rx * n.x + ry * n.y + rz * n.z;
+      return dist;
+    }
     case Kind::Ball: {
       const Vec3 d{inX - a.x, inY - a.y, inZ - a.z};
       const float l = length(d);
@@ -127,8 +136,9 @@ float WallKernelTable::lookup(const std::vector<float>& inT, float inD) const {
   return inT[i] + (inT[i + 1] - inT[i]) * f;
 }
 
-std::vector<Primitive> buildPrimitives(const std::vector<ColliderDesc>& inColliders) {
+Result<std::vector<Primitive>> buildPrimitives(const std::vector<ColliderDesc>& inColliders, float inSpacing, float inH) {
   std::vector<Primitive> out;
+  Errors errors;
   for (const ColliderDesc& c : inColliders) {
     Primitive p{};
     p.restitution = c.restitution;
@@ -154,8 +164,44 @@ std::vector<Primitive> buildPrimitives(const std::vector<ColliderDesc>& inCollid
         p.r = c.thickness;
         out.push_back(p);
         break;
+      case ColliderType::Mesh: {
+        auto stl = loadStl(c.file);
+        if (!stl) {
+          errors.insert(errors.end(), stl.errors().begin(), stl.errors().end());
+          break;
+        }
+        IndexedMesh mesh = weld(stl.value().soup);
+        for (Vec3& v : mesh.positions) v = v * c.scale;
+        MeshSdf::Params params;
+        params.cellSize = 0.5f * inSpacing;
+        params.band = 1.5f * inH;
+        params.thickness = c.thickness;
+        params.shell = !isWatertight(mesh);
+        auto sdf = MeshSdf::build(mesh, params);
+        if (!sdf) {
+          for (const std::string& e : sdf.errors()) errors.push_back(c.file + ": " + e);
+          break;
+        }
+        p.kind = Primitive::Kind::Mesh;
+        p.a = c.position;
+        // Rotation about a unit axis by an angle (Rodrigues): the local axes in world coordinates.
+        const Vec3 k = normalize(c.rotationAxis);
+        const float th = c.rotationDegrees * 3.14159265f / 180.0f, cs = std::cos(th), sn = std::sin(th);
+        auto rot = [&](Vec3 inV) {
+          const Vec3 kxv{k.y * inV.z - k.z * inV.y, k.z * inV.x - k.x * inV.z, k.x * inV.y - k.y * inV.x};
+          return inV * cs + kxv * sn + k * (dot(k, inV) * (1.0f - cs));
+        };
+        p.rx = rot({1, 0, 0});
+        p.ry = rot({0, 1, 0});
+        p.rz = rot({0, 0, 1});
+        p.mesh = std::move(sdf.value());
+        p.surface = std::make_shared<const IndexedMesh>(std::move(mesh));
+        out.push_back(std::move(p));
+        break;
+      }
     }
   }
+  if (!errors.empty()) return errors;
   return out;
 }
 

@@ -14,8 +14,11 @@
 // 1 - prod (1 - Phi_k) (see wallTerm in passes/wall_term.h).
 #pragma once
 
+#include <memory>
 #include <vector>
 
+#include "colliders/mesh_sdf.h"
+#include "core/result.h"
 #include "kernels/sph_kernels.h"
 #include "sph/math.h"
 #include "sph/scene.h"
@@ -24,9 +27,12 @@ namespace sph {
 
 /// One solid primitive with a signed distance.
 struct Primitive {
-  enum class Kind : uint8_t { HalfSpace, Ball, OpenBox } kind;
-  Vec3 a;                 ///< half-space: point; ball: centre; open box: inner min corner
+  enum class Kind : uint8_t { HalfSpace, Ball, OpenBox, Mesh } kind;
+  Vec3 a;                 ///< half-space: point; ball: centre; open box: inner min corner; mesh: position
   Vec3 b;                 ///< half-space: unit normal (out of the solid); open box: inner max corner
+  Vec3 rx{1, 0, 0}, ry{0, 1, 0}, rz{0, 0, 1};  ///< mesh: rotation, the local axes in world coordinates
+  std::shared_ptr<const MeshSdf> mesh;       ///< mesh: its distance field in the local frame
+  std::shared_ptr<const IndexedMesh> surface;  ///< mesh: its triangles in the local frame (for drawing)
   float r = 0.0f;         ///< ball: radius; open box: wall thickness
   float restitution = 0.0f;
   float friction = 0.0f;
@@ -57,7 +63,8 @@ class WallKernelTable {
   std::vector<float> m_phi, m_dphi;
 };
 
-/// Expands scene colliders into primitives.
-std::vector<Primitive> buildPrimitives(const std::vector<ColliderDesc>& inColliders);
+/// Expands scene colliders into primitives; mesh colliders load their STL files and build distance fields
+/// with cells of inSpacing / 2 and a band of 1.5 inH (errors name the file and the reason).
+Result<std::vector<Primitive>> buildPrimitives(const std::vector<ColliderDesc>& inColliders, float inSpacing, float inH);
 
 }  // namespace sph

@@ -223,7 +223,8 @@ void readBlocks(Reader& ioR, const Json& inJ, float inSpacing, std::vector<Block
     ioR.error("/blocks", "the blocks hold about " + fmt(total) + " particles (limit 5e7); raise /fluid/spacing");
 }
 
-void readColliders(Reader& ioR, const Json& inJ, float inSpacing, std::vector<ColliderDesc>& outC) {
+void readColliders(Reader& ioR, const Json& inJ, float inSpacing, const std::string& inSceneDir,
+                   std::vector<ColliderDesc>& outC) {
   if (!inJ.is_array()) {
     ioR.error("/colliders", "expected an array of colliders, found " + typeName(inJ));
     return;
@@ -236,7 +237,7 @@ void readColliders(Reader& ioR, const Json& inJ, float inSpacing, std::vector<Co
       continue;
     }
     ColliderDesc c;
-    const int t = ioR.choice(j, "type", p, {"plane", "sphere", "open_box"}, true);
+    const int t = ioR.choice(j, "type", p, {"plane", "sphere", "open_box", "mesh"}, true);
     if (t < 0) continue;
     c.type = static_cast<ColliderType>(t);
     switch (c.type) {
@@ -260,6 +261,24 @@ void readColliders(Reader& ioR, const Json& inJ, float inSpacing, std::vector<Co
                    "at least the particle spacing, so fast particles cannot cross a wall in one step");
         if (!(c.max.x > c.min.x && c.max.y > c.min.y && c.max.z > c.min.z))
           ioR.error(p, "max must exceed min on every axis");
+        break;
+      case ColliderType::Mesh:
+        ioR.object(j, p, {"type", "file", "scale", "position", "rotation_axis", "rotation_degrees", "thickness",
+                          "restitution", "friction"});
+        ioR.string(j, "file", p, c.file);
+        if (c.file.empty()) {
+          ioR.error(p + "/file", "missing required STL path (relative to the scene file)");
+        } else if (c.file[0] != '/' && !inSceneDir.empty()) {
+          c.file = inSceneDir + "/" + c.file;
+        }
+        ioR.number(j, "scale", p, c.scale, 1e-6, 1e6);
+        ioR.vec3(j, "position", p, c.position, false);
+        ioR.vec3(j, "rotation_axis", p, c.rotationAxis, false);
+        if (length(c.rotationAxis) < 1e-6f) ioR.error(p + "/rotation_axis", "must not be the zero vector");
+        ioR.number(j, "rotation_degrees", p, c.rotationDegrees, -3600, 3600);
+        c.thickness = inSpacing;
+        ioR.number(j, "thickness", p, c.thickness, 0.5 * inSpacing, 1e3, false,
+                   "shell thickness of an open mesh; at least half the particle spacing");
         break;
     }
     ioR.number(j, "restitution", p, c.restitution, 0.0, 1.0);
@@ -335,7 +354,9 @@ Result<SceneDesc> parseScene(const std::string& inText, const std::string& inFil
   } else {
     r.error("/blocks", "missing: a scene needs at least one fluid block");
   }
-  if (root.contains("colliders")) readColliders(r, root["colliders"], s.fluid.spacing, s.colliders);
+  const std::size_t slash = inFileName.find_last_of('/');
+  const std::string sceneDir = slash == std::string::npos ? std::string(".") : inFileName.substr(0, slash);
+  if (root.contains("colliders")) readColliders(r, root["colliders"], s.fluid.spacing, sceneDir, s.colliders);
   if (root.contains("effects")) readEffects(r, root["effects"], s.effects);
   if (root.contains("output")) {
     const Json& o = root["output"];

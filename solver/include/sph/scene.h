@@ -47,7 +47,7 @@ struct BlockDesc {
 };
 
 /// Collider kinds.
-enum class ColliderType : uint8_t { Plane, Sphere, OpenBox };
+enum class ColliderType : uint8_t { Plane, Sphere, OpenBox, Mesh };
 
 /// A static solid. Fields not used by its type are ignored.
 struct ColliderDesc {
@@ -57,7 +57,12 @@ struct ColliderDesc {
   Vec3 center;              ///< sphere
   float radius = 0.1f;      ///< sphere
   Vec3 min, max;            ///< open box: inner corners (the top face, z = max.z, is open)
-  float thickness = 0.05f;  ///< open box wall thickness
+  float thickness = 0.05f;  ///< open box wall thickness; mesh: shell thickness of an open (not watertight) mesh
+  std::string file;         ///< mesh: STL path (the loader resolves it against the scene file's folder)
+  float scale = 1.0f;       ///< mesh: uniform scale applied to the STL's coordinates
+  Vec3 position;            ///< mesh: where its local origin goes
+  Vec3 rotationAxis{0, 0, 1};  ///< mesh: rotation axis
+  float rotationDegrees = 0.0f;  ///< mesh: rotation about the axis, applied before the translation
   float restitution = 0.0f; ///< normal velocity kept on impact, 0..1
   float friction = 0.1f;    ///< tangential velocity removed per unit normal impulse, 0..1
 };

@@ -1,0 +1,124 @@
+// MeshSdf construction (per-triangle band rasterisation) and trilinear sampling.
+#include "colliders/mesh_sdf.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace sph {
+namespace {
+
+Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+
+/// Closest point on triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, sec. 5.1.5).
+Vec3 closestOnTriangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const float d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const float d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+  const Vec3 cp = p - c;
+  const float d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  const float denom = 1.0f / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+}  // namespace
+
+Result<std::shared_ptr<const MeshSdf>> MeshSdf::build(const IndexedMesh& inMesh, const Params& inParams) {
+  if (inMesh.triangles() == 0) return Errors{"mesh collider: the mesh has no triangles"};
+  if (!(inParams.cellSize > 0.0f) || !(inParams.band > inParams.cellSize))
+    return Errors{"mesh collider: cell size must be > 0 and the band wider than one cell"};
+  auto sdf = std::make_shared<MeshSdf>();
+  Vec3 lo, hi;
+  bounds(inMesh, lo, hi);
+  const float pad = inParams.band + inParams.cellSize;
+  sdf->m_origin = lo - Vec3{pad, pad, pad};
+  sdf->m_cell = inParams.cellSize;
+  sdf->m_band = inParams.band;
+  const Vec3 ext = hi - lo + Vec3{2 * pad, 2 * pad, 2 * pad};
+  const double nodes = std::ceil(ext.x / inParams.cellSize + 1) * std::ceil(ext.y / inParams.cellSize + 1) *
+                       std::ceil(ext.z / inParams.cellSize + 1);
+  if (nodes > 64e6) {
+    return Errors{"mesh collider: a " + std::to_string(long(nodes)) +
+                  "-node distance grid is too large (limit 64 M); raise the cell size or scale the mesh down"};
+  }
+  sdf->m_nx = int(std::ceil(ext.x / inParams.cellSize)) + 1;
+  sdf->m_ny = int(std::ceil(ext.y / inParams.cellSize)) + 1;
+  sdf->m_nz = int(std::ceil(ext.z / inParams.cellSize)) + 1;
+  std::vector<float> dist(std::size_t(sdf->m_nx) * sdf->m_ny * sdf->m_nz, inParams.band);
+  std::vector<float> sign(dist.size(), 1.0f);
+  const float h = inParams.cellSize;
+  // Each triangle writes the exact distance into the nodes of its band box; the nearest triangle wins.
+  for (uint32_t t = 0; t < inMesh.triangles(); ++t) {
+    const Vec3 a = inMesh.positions[inMesh.indices[3 * t]], b = inMesh.positions[inMesh.indices[3 * t + 1]],
+               c = inMesh.positions[inMesh.indices[3 * t + 2]];
+    const Vec3 n = normalize(cross(b - a, c - a));
+    const Vec3 tlo{std::min({a.x, b.x, c.x}) - inParams.band, std::min({a.y, b.y, c.y}) - inParams.band,
+                   std::min({a.z, b.z, c.z}) - inParams.band};
+    const Vec3 thi{std::max({a.x, b.x, c.x}) + inParams.band, std::max({a.y, b.y, c.y}) + inParams.band,
+                   std::max({a.z, b.z, c.z}) + inParams.band};
+    const int i0 = std::max(0, int((tlo.x - sdf->m_origin.x) / h)), i1 = std::min(sdf->m_nx - 1, int((thi.x - sdf->m_origin.x) / h) + 1);
+    const int j0 = std::max(0, int((tlo.y - sdf->m_origin.y) / h)), j1 = std::min(sdf->m_ny - 1, int((thi.y - sdf->m_origin.y) / h) + 1);
+    const int k0 = std::max(0, int((tlo.z - sdf->m_origin.z) / h)), k1 = std::min(sdf->m_nz - 1, int((thi.z - sdf->m_origin.z) / h) + 1);
+    for (int k = k0; k <= k1; ++k)
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) {
+          const Vec3 p = sdf->m_origin + Vec3{float(i), float(j), float(k)} * h;
+          const Vec3 q = closestOnTriangle(p, a, b, c);
+          const float d = length(p - q);
+          const std::size_t idx = (std::size_t(k) * sdf->m_ny + j) * sdf->m_nx + i;
+          if (d < dist[idx]) {
+            dist[idx] = d;
+            sign[idx] = dot(p - q, n) >= 0.0f ? 1.0f : -1.0f;
+          }
+        }
+  }
+  if (inParams.shell) {
+    for (float& d : dist) d = d - 0.5f * inParams.thickness;
+  } else {
+    for (std::size_t i = 0; i < dist.size(); ++i) dist[i] *= sign[i];
+  }
+  sdf->m_d = std::move(dist);
+  return std::shared_ptr<const MeshSdf>(std::move(sdf));
+}
+
+float MeshSdf::trilinear(Vec3 inP) const {
+  const float fx = (inP.x - m_origin.x) / m_cell, fy = (inP.y - m_origin.y) / m_cell, fz = (inP.z - m_origin.z) / m_cell;
+  const int i = std::clamp(int(std::floor(fx)), 0, m_nx - 2), j = std::clamp(int(std::floor(fy)), 0, m_ny - 2),
+            k = std::clamp(int(std::floor(fz)), 0, m_nz - 2);
+  const float u = std::clamp(fx - float(i), 0.0f, 1.0f), v = std::clamp(fy - float(j), 0.0f, 1.0f),
+              w = std::clamp(fz - float(k), 0.0f, 1.0f);
+  const float c00 = node(i, j, k) * (1 - u) + node(i + 1, j, k) * u;
+  const float c10 = node(i, j + 1, k) * (1 - u) + node(i + 1, j + 1, k) * u;
+  const float c01 = node(i, j, k + 1) * (1 - u) + node(i + 1, j, k + 1) * u;
+  const float c11 = node(i, j + 1, k + 1) * (1 - u) + node(i + 1, j + 1, k + 1) * u;
+  return (c00 * (1 - v) + c10 * v) * (1 - w) + (c01 * (1 - v) + c11 * v) * w;
+}
+
+float MeshSdf::distance(Vec3 inP, Vec3& outN) const {
+  const Vec3 l = lo(), u = hi();
+  // Outside the grid: at least the band away (NaN coordinates land here too and read as "no wall").
+  if (!(inP.x > l.x && inP.y > l.y && inP.z > l.z && inP.x < u.x && inP.y < u.y && inP.z < u.z)) {
+    outN = {0, 0, 1};
+    return m_band;
+  }
+  const float d = trilinear(inP);
+  // Normal: central differences of the interpolated field (half a cell apart).
+  const float e = 0.5f * m_cell;
+  const Vec3 g{trilinear(inP + Vec3{e, 0, 0}) - trilinear(inP - Vec3{e, 0, 0}),
+               trilinear(inP + Vec3{0, e, 0}) - trilinear(inP - Vec3{0, e, 0}),
+               trilinear(inP + Vec3{0, 0, e}) - trilinear(inP - Vec3{0, 0, e})};
+  outN = normalize(g);
+  return d;
+}
+
+}  // namespace sph

@@ -1,0 +1,49 @@
+// MeshSdf: a triangle mesh as a distance field on a uniform grid, for mesh colliders (Koschier et al. 2019,
+// sec. 5.2: boundaries as distance fields, sampled trilinearly with the gradient as the normal).
+//
+// Only a narrow band around the surface is exact (nodes within `band` of a triangle); beyond it the field
+// holds `band`, which the solver reads as "no wall here" (the band is wider than the kernel support).
+// Watertight meshes give a signed distance (negative inside, the sign from the nearest triangle's normal
+// facing); open meshes, like the teapot's patch shell, are walls of a thickness: the distance is the
+// unsigned one minus half the thickness, so the solid is the shell around the surface.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "core/result.h"
+#include "io/triangle_mesh.h"
+#include "sph/math.h"
+
+namespace sph {
+
+class MeshSdf {
+ public:
+  struct Params {
+    float cellSize = 0.001f;   ///< grid spacing [m]; a third to a half of the particle spacing
+    float band = 0.01f;        ///< exact distances within this of the surface [m]; > the support radius
+    float thickness = 0.003f;  ///< shell thickness for open meshes [m]
+    bool shell = true;         ///< false: signed distance of a watertight mesh
+  };
+
+  /// Builds the field in the mesh's own frame. Fails (with the reason) for an empty mesh or a grid that
+  /// would exceed 64 M nodes.
+  static Result<std::shared_ptr<const MeshSdf>> build(const IndexedMesh& inMesh, const Params& inParams);
+
+  /// Distance (negative inside the solid) and unit normal (grad of the field) at a local point.
+  float distance(Vec3 inP, Vec3& outN) const;
+  float band() const { return m_band; }
+  Vec3 lo() const { return m_origin; }
+  Vec3 hi() const { return m_origin + Vec3{float(m_nx - 1), float(m_ny - 1), float(m_nz - 1)} * m_cell; }
+
+ private:
+  float node(int inI, int inJ, int inK) const { return m_d[(std::size_t(inK) * m_ny + inJ) * m_nx + inI]; }
+  float trilinear(Vec3 inP) const;
+
+  Vec3 m_origin;
+  float m_cell = 1.0f, m_band = 0.0f, m_offset = 0.0f;
+  int m_nx = 0, m_ny = 0, m_nz = 0;
+  std::vector<float> m_d;
+};
+
+}  // namespace sph
