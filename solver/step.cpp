@@ -99,9 +99,9 @@ void World::applyNonPressureForces() {
     if (e->stage() == EffectStage::Forces) e->apply(ctx);
 }
 
-void World::collidePass(StepStatus& ioStatus) {
+void World::collidePass(float inDt, StepStatus& ioStatus) {
   const FluidView v = makeFluidView(m_store, m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz);
-  const CollideResult c = collide(m_pool, m_prims, 0.5f * m_scene.fluid.spacing, v);
+  const CollideResult c = collide(m_pool, m_prims, 0.5f * m_scene.fluid.spacing, inDt, v);
   ioStatus.projected = c.projected;
   ioStatus.nonFinite = c.nonFinite;
   if (c.projected > 0) ioStatus.flags |= kPenetration;
@@ -185,7 +185,7 @@ StepStatus World::stepWcsph(float inMaxDt) {
   integratePosition(m_pool, v, dt);
   timer.lap(t.integrate);
   // 10. Collide: nothing ends the step inside a solid.
-  collidePass(status);
+  collidePass(dt, status);
   timer.lap(t.collide);
 
   m_time += dt;
@@ -244,7 +244,7 @@ StepStatus World::stepDfsph(float inMaxDt) {
   // 8-9. Move and collide.
   integratePosition(m_pool, v, dt);
   timer.lap(t.integrate);
-  collidePass(status);
+  collidePass(dt, status);
   timer.lap(t.collide);
 
   m_time += dt;

@@ -16,6 +16,7 @@ add_executable(sph_tests
   wcsph_test.cpp
   hard_cases_test.cpp
   dfsph_test.cpp
+  mesh_collider_test.cpp
   scene_loader_test.cpp
   effects_test.cpp
   stl_loader_test.cpp
@@ -61,3 +62,8 @@ if(SPH_BUILD_RENDER)
   add_test(NAME gl.render_bad_option COMMAND teapour_render ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --width 3)
   set_tests_properties(gl.render_bad_option PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "--width needs an integer from 16 to 8192")
 endif()
+
+# A mesh collider whose STL is missing: the run stops before simulating and names the resolved path.
+add_test(NAME cli.missing_mesh COMMAND teapour run ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_mesh_missing.json --quiet
+         --out ${CMAKE_CURRENT_BINARY_DIR}/cli_missing_mesh)
+set_tests_properties(cli.missing_mesh PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "does_not_exist.stl: cannot open the STL file")

@@ -169,11 +169,26 @@ void integratePosition(const TaskPool& inPool, const FluidView& ioV, float inDt)
   });
 }
 
-CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPrims, float inRadius, const FluidView& ioV) {
+CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPrims, float inRadius, float inDt,
+                      const FluidView& ioV) {
   constexpr uint32_t kBlock = 4096;
   std::vector<CollideResult> blocks(TaskPool::blockCount(ioV.n, kBlock));
   inPool.parallelFor(ioV.n, kBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     CollideResult r;
+    // The velocity response at a contact with normal n: keep restitution * |vn| outwards; tangentially a
+    // Coulomb-like loss proportional to the normal impulse, never reversing the sliding direction.
+    auto respond = [&](uint32_t inI, const Primitive& inP, Vec3 inN) {
+      const float vn = ioV.vx[inI] * inN.x + ioV.vy[inI] * inN.y + ioV.vz[inI] * inN.z;
+      if (vn >= 0.0f) return;
+      const float tx = ioV.vx[inI] - vn * inN.x, ty = ioV.vy[inI] - vn * inN.y, tz = ioV.vz[inI] - vn * inN.z;
+      const float vt = std::sqrt(tx * tx + ty * ty + tz * tz);
+      const float impulse = (1.0f + inP.restitution) * -vn;
+      const float keep = vt > 0.0f ? std::max(0.0f, 1.0f - inP.friction * impulse / vt) : 0.0f;
+      const float vnNew = -inP.restitution * vn;
+      ioV.vx[inI] = tx * keep + vnNew * inN.x;
+      ioV.vy[inI] = ty * keep + vnNew * inN.y;
+      ioV.vz[inI] = tz * keep + vnNew * inN.z;
+    };
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       if (!(std::isfinite(ioV.x[i]) && std::isfinite(ioV.y[i]) && std::isfinite(ioV.z[i]) &&
             std::isfinite(ioV.vx[i]) && std::isfinite(ioV.vy[i]) && std::isfinite(ioV.vz[i]))) {
@@ -181,32 +196,45 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
         continue;
       }
       bool moved = false;
-      // A few sweeps: leaving one solid at a corner may enter its neighbour.
-      for (int sweep = 0; sweep < 3; ++sweep) {
+      // Thin mesh walls first: a particle that crossed into a mesh's solid this step is put back where its path met
+      // the contact distance, found by bisection between the start of the step (x - dt v, outside) and
+      // now. Projecting along the field's normal instead would push a particle that passed the middle
+      // of a thin shell out of its far side: through the wall.
+      for (const Primitive& p : inPrims) {
+        Vec3 n;
+        if (p.kind != Primitive::Kind::Mesh || p.distance(ioV.x[i], ioV.y[i], ioV.z[i], n) - inRadius >= 0.0f) continue;
+        const Vec3 now{ioV.x[i], ioV.y[i], ioV.z[i]};
+        const Vec3 start = now - Vec3{ioV.vx[i], ioV.vy[i], ioV.vz[i]} * inDt;
+        if (p.distance(start.x, start.y, start.z, n) - inRadius < 0.0f) continue;  // was inside already
+        float lo = 0.0f, hi = 1.0f;
+        for (int k = 0; k < 12; ++k) {
+          const float mid = 0.5f * (lo + hi);
+          const Vec3 q = start + (now - start) * mid;
+          (p.distance(q.x, q.y, q.z, n) - inRadius >= 0.0f ? lo : hi) = mid;
+        }
+        const Vec3 q = start + (now - start) * lo;
+        ioV.x[i] = q.x;
+        ioV.y[i] = q.y;
+        ioV.z[i] = q.z;
+        p.distance(q.x, q.y, q.z, n);
+        respond(i, p, n);
+        moved = true;
+      }
+      // A few sweeps: leaving one solid (or one face of a concave mesh corner) may enter the next.
+      for (int sweep = 0; sweep < 4; ++sweep) {
         bool inside = false;
         for (const Primitive& p : inPrims) {
           Vec3 n;
           const float d = p.distance(ioV.x[i], ioV.y[i], ioV.z[i], n) - inRadius;
           if (d >= 0.0f) continue;
           inside = moved = true;
-          // Project to the contact distance (a hair beyond it, so rounding cannot leave it inside).
-          const float push = -d + 1e-6f * inRadius;
+          // Project to the contact distance, a hair beyond it so that rounding (and, for a mesh, the
+          // trilinear field's curvature) cannot leave it inside.
+          const float push = -d + (p.kind == Primitive::Kind::Mesh ? 2e-3f : 1e-6f) * inRadius;
           ioV.x[i] += n.x * push;
           ioV.y[i] += n.y * push;
           ioV.z[i] += n.z * push;
-          const float vn = ioV.vx[i] * n.x + ioV.vy[i] * n.y + ioV.vz[i] * n.z;
-          if (vn < 0.0f) {
-            // Normal: keep restitution * |vn| outwards. Tangential: Coulomb-like loss proportional to the
-            // normal impulse, never reversing the sliding direction.
-            const float tx = ioV.vx[i] - vn * n.x, ty = ioV.vy[i] - vn * n.y, tz = ioV.vz[i] - vn * n.z;
-            const float vt = std::sqrt(tx * tx + ty * ty + tz * tz);
-            const float impulse = (1.0f + p.restitution) * -vn;
-            const float keep = vt > 0.0f ? std::max(0.0f, 1.0f - p.friction * impulse / vt) : 0.0f;
-            const float vnNew = -p.restitution * vn;
-            ioV.vx[i] = tx * keep + vnNew * n.x;
-            ioV.vy[i] = ty * keep + vnNew * n.y;
-            ioV.vz[i] = tz * keep + vnNew * n.z;
-          }
+          respond(i, p, n);
         }
         if (!inside) break;
       }

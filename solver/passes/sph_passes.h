@@ -59,7 +59,9 @@ void integratePosition(const TaskPool& inPool, const FluidView& ioV, float inDt)
 struct CollideResult {
   uint32_t projected = 0, nonFinite = 0;
 };
-/// Keeps every particle centre at least inRadius (the particle radius, s / 2) outside every solid.
-CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPrims, float inRadius, const FluidView& ioV);
+/// Keeps every particle centre at least inRadius (the particle radius, s / 2) outside every solid; a
+/// particle that entered a solid during the step of inDt is first moved back along its path.
+CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPrims, float inRadius, float inDt,
+                      const FluidView& ioV);
 
 }  // namespace sph

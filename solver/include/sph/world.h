@@ -82,7 +82,7 @@ class World {
   void computeForcesPass();
   void applyNonPressureForces();
   float chooseTimeStep(float inMaxDt, StepStatus& ioStatus);
-  void collidePass(StepStatus& ioStatus);
+  void collidePass(float inDt, StepStatus& ioStatus);
 
   SceneDesc m_scene;
   TaskPool m_pool;
