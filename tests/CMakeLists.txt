@@ -64,6 +64,6 @@ if(SPH_BUILD_RENDER)
 endif()
 
 # A mesh collider whose STL is missing: the run stops before simulating and names the resolved path.
-add_test(NAME cli.missing_mesh COMMAND teapour run ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_mesh_missing.json --quiet
+add_test(NAME cli.missing_mesh COMMAND teapour run ${CMAKE_CURRENT_SOURCE_DIR}/data/mesh_missing_file.json --quiet
          --out ${CMAKE_CURRENT_BINARY_DIR}/cli_missing_mesh)
 set_tests_properties(cli.missing_mesh PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "does_not_exist.stl: cannot open the STL file")

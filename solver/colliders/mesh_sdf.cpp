@@ -55,7 +55,7 @@ Result<std::shared_ptr<const MeshSdf>> MeshSdf::build(const IndexedMesh& inMesh,
   sdf->m_ny = int(std::ceil(ext.y / inParams.cellSize)) + 1;
   sdf->m_nz = int(std::ceil(ext.z / inParams.cellSize)) + 1;
   std::vector<float> dist(std::size_t(sdf->m_nx) * sdf->m_ny * sdf->m_nz, inParams.band);
-  std::vector<float> sign(dist.size(), 1.0f);
+  std::vector<float> sign(dist.size(), 1.0f), align(dist.size(), 0.0f);
   const float h = inParams.cellSize;
   // Each triangle writes the exact distance into the nodes of its band box; the nearest triangle wins.
   for (uint32_t t = 0; t < inMesh.triangles(); ++t) {
@@ -76,9 +76,16 @@ Result<std::shared_ptr<const MeshSdf>> MeshSdf::build(const IndexedMesh& inMesh,
           const Vec3 q = closestOnTriangle(p, a, b, c);
           const float d = length(p - q);
           const std::size_t idx = (std::size_t(k) * sdf->m_ny + j) * sdf->m_nx + i;
-          if (d < dist[idx]) {
-            dist[idx] = d;
-            sign[idx] = dot(p - q, n) >= 0.0f ? 1.0f : -1.0f;
+          // The sign comes from the nearest triangle's facing. Where the nearest point is on an edge or
+          // vertex several triangles tie, and at a convex edge the less aligned one gives the wrong sign
+          // (a phantom solid just outside the cup's rim, which flung fluid up, measured): among ties the
+          // triangle whose plane faces the point most squarely decides.
+          const float cosine = d > 0.0f ? dot(p - q, n) / d : 1.0f;
+          const float tie = 1e-4f * inParams.cellSize;
+          if (d < dist[idx] - tie || (d <= dist[idx] + tie && std::abs(cosine) > align[idx])) {
+            dist[idx] = std::min(d, dist[idx]);
+            sign[idx] = cosine >= 0.0f ? 1.0f : -1.0f;
+            align[idx] = std::abs(cosine);
           }
         }
   }
