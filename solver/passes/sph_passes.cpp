@@ -212,11 +212,16 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
           const Vec3 q = start + (now - start) * mid;
           (p.distance(q.x, q.y, q.z, n) - inRadius >= 0.0f ? lo : hi) = mid;
         }
+        // From the contact point the rest of the step's motion continues along the wall (its normal part
+        // removed): stopping at the contact point instead froze sliding particles while they kept their
+        // velocity, and the pressure that built up behind them flung fluid out of the cup (measured).
         const Vec3 q = start + (now - start) * lo;
-        ioV.x[i] = q.x;
-        ioV.y[i] = q.y;
-        ioV.z[i] = q.z;
         p.distance(q.x, q.y, q.z, n);
+        const Vec3 rest = now - q;
+        const Vec3 slide = q + (rest - n * dot(rest, n));
+        ioV.x[i] = slide.x;
+        ioV.y[i] = slide.y;
+        ioV.z[i] = slide.z;
         respond(i, p, n);
         moved = true;
       }
