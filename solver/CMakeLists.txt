@@ -12,6 +12,7 @@ add_library(sph_solver STATIC
   effects/effect_registry.cpp
   effects/viscosity_muller2003.cpp
   effects/xsph.cpp
+  emitters/emitter.cpp
   io/scene_loader.cpp
   io/frame_writer.cpp
   io/stl_loader.cpp

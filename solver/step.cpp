@@ -144,7 +144,28 @@ float World::chooseTimeStep(float inMaxDt, StepStatus& ioStatus) {
 }
 
 StepStatus World::step(float inMaxDt) {
-  return m_dfsph ? stepDfsph(inMaxDt) : stepWcsph(inMaxDt);
+  // Moving bodies take their pose for the start of the step; after it, emitters add the fluid that
+  // left them during it (the new particles join the next step's sort).
+  poseBodies(m_time);
+  const StepStatus s = m_dfsph ? stepDfsph(inMaxDt) : stepWcsph(inMaxDt);
+  if (!m_emitters.empty()) {
+    poseBodies(m_time);
+    emitPass(s.dt);
+  }
+  return s;
+}
+
+void World::poseBodies(double inT) {
+  for (std::size_t k = 0; k < m_prims.size() && k < m_scene.colliders.size(); ++k)
+    movePrimitive(m_prims[k], m_scene.colliders[k], inT);
+}
+
+void World::emitPass(float inDt) {
+  for (std::size_t k = 0; k < m_emitters.size(); ++k) {
+    const int body = m_scene.emitters[k].collider;
+    m_emitters[k].emit(m_time, inDt, body >= 0 ? &m_prims[body] : nullptr, body >= 0 ? &m_scene.colliders[body] : nullptr,
+                       m_prims, 0.5f * m_scene.fluid.spacing, m_store, m_nextId);
+  }
 }
 
 StepStatus World::stepWcsph(float inMaxDt) {

@@ -93,6 +93,14 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
     cs = std::max(1.0f, 10.0f * (fall + maxV));
   }
   w->m_cs = cs;
+  w->m_nextId = w->m_store.size();
+  for (std::size_t k = 0; k < inScene.emitters.size(); ++k) {
+    const EmitterDesc& e = inScene.emitters[k];
+    if (e.collider >= int(inScene.colliders.size()))
+      return Errors{"scene: /emitters/" + std::to_string(k) + "/collider: no collider " + std::to_string(e.collider)};
+    w->m_emitters.emplace_back(e, f.spacing, f.restDensity);
+  }
+  w->poseBodies(0.0);
   if (inScene.solver.type == SolverType::Dfsph) {
     // A full neighbourhood: the particles of a cubic lattice within h, (4/3) pi (h / s)^3.
     const float expected = 4.18879f * f.supportFactor * f.supportFactor * f.supportFactor;
@@ -108,6 +116,7 @@ FrameStats World::stats() const {
   st.steps = m_steps;
   st.dt = m_lastDt;
   st.densityIterations = m_densityIterations;
+  for (const Emitter& e : m_emitters) st.emitted += e.emittedParticles();
   st.divergenceIterations = m_divergenceIterations;
   const uint32_t n = m_store.size();
   st.particles = n;

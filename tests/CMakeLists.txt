@@ -17,6 +17,7 @@ add_executable(sph_tests
   hard_cases_test.cpp
   dfsph_test.cpp
   mesh_collider_test.cpp
+  pour_test.cpp
   scene_loader_test.cpp
   effects_test.cpp
   stl_loader_test.cpp

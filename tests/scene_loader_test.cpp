@@ -33,7 +33,7 @@ TEST(SceneLoader, EveryShippedSceneLoadsAndBuilds) {
     ASSERT_TRUE(scene.ok()) << scene.message();
     auto world = World::create(scene.value(), 1);
     ASSERT_TRUE(world.ok()) << entry.path() << ": " << world.message();
-    EXPECT_GT(world.value()->particles().size(), 0u);
+    EXPECT_TRUE(world.value()->particles().size() > 0 || !scene.value().emitters.empty()) << entry.path();
   }
   EXPECT_GE(count, 3);
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: install missing Debian packages, build (Release), and show the best scene teapour has.
-# Until the pour lands that is the WCSPH dam break: in a window (teapour_view) where a display exists,
-# otherwise rendered headless to out/dam_break_frames/frame_NNNNN.png plus dam_break.mp4 (with ffmpeg).
+# The main job is the pour (scenes/pour.json: a tilting teapot pours into a teacup, DFSPH): in a window
+# (teapour_view) where a display exists, otherwise rendered headless to out/pour_frames/frame_NNNNN.png
+# plus pour.mp4 (with ffmpeg).
 # Extra arguments go to the program that runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,7 +11,7 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc 2>/dev/null || echo 2)"
 if [ -n "${DISPLAY:-}" ] || [ -n "${WAYLAND_DISPLAY:-}" ]; then
   echo "main: display found, opening the viewer (teapour_view)"
-  exec build/teapour_view scenes/dam_break.json "$@"
+  exec build/teapour_view scenes/pour.json "$@"
 fi
 echo "main: no display, rendering headless frames (teapour_render)"
-exec build/teapour_render scenes/dam_break.json --out out/dam_break_frames "$@"
+exec build/teapour_render scenes/pour.json --out out/pour_frames "$@"

@@ -130,6 +130,7 @@ int main(int argc, char** argv) {
   double renderMs = 0;
   for (int f = 0; f <= frames; ++f) {
     if (f > 0) world.value()->advanceTo(double(f) / s.frameRate);
+    renderer.value()->updatePoses(world.value()->primitives());
     const auto r0 = std::chrono::steady_clock::now();
     char text[128];
     std::snprintf(text, sizeof text, "t = %.2f s   %u particles", world.value()->time(), world.value()->particles().size());

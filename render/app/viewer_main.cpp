@@ -38,6 +38,7 @@ struct Shared {
   uint32_t filledCount = 0;
   glm::vec2 filledRange{0, 1};
   double simTime = 0, stepMs = 0, simPerWall = 0;
+  std::vector<sph::Primitive> poses;  // the colliders as the simulation last left them (moving bodies)
 };
 
 void simulate(const sph::SceneDesc& inScene, int inThreads, Shared& ioShared) {
@@ -64,6 +65,7 @@ void simulate(const sph::SceneDesc& inScene, int inThreads, Shared& ioShared) {
       world->advanceTo(world->time() + 1.0 / inScene.frameRate);
     }
     std::lock_guard lock(ioShared.mutex);
+    ioShared.poses = world->primitives();
     if (ioShared.offered.index >= 0 && ioShared.offered.bytes.size() >= world->particles().size() * 16) {
       ioShared.filledRange = sph::gl::SphereRenderer::writeInstances(world->pool(), world->particles(), ioShared.colour,
                                                                     ioShared.offered.bytes);
@@ -223,6 +225,7 @@ int main(int argc, char** argv) {
     char text[256];
     {
       std::lock_guard lock(shared.mutex);
+      if (!shared.poses.empty()) renderer.value()->updatePoses(shared.poses);
       std::snprintf(text, sizeof text,
                     "%.0f fps   sim %.2f ms/step   %u particles   sim/wall %.2f   t = %.2f s%s\n"
                     "[space] pause [N] step [R] reset [M] %s [C] colour: %s [S] screenshot",

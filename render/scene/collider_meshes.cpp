@@ -45,13 +45,9 @@ std::vector<IndexedMesh> colliderMeshes(const std::vector<Primitive>& inPrims, f
         out.push_back(m);
         break;
       }
-      case Primitive::Kind::Mesh: {
-        IndexedMesh m = *p.surface;
-        for (Vec3& v : m.positions) v = p.a + p.rx * v.x + p.ry * v.y + p.rz * v.z;
-        for (Vec3& n : m.normals) n = p.rx * n.x + p.ry * n.y + p.rz * n.z;
-        out.push_back(std::move(m));
+      case Primitive::Kind::Mesh:
+        out.push_back(*p.surface);  // in its own frame: the renderer places it with its pose each frame
         break;
-      }
       case Primitive::Kind::Ball: {
         const Icosphere ico = makeIcosphere(4);
         IndexedMesh m;

@@ -32,6 +32,15 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(const World& inWorl
   for (const Primitive& p : inWorld.primitives()) {
     if (p.kind == Primitive::Kind::OpenBox) grow(p.a, p.b);
     if (p.kind == Primitive::Kind::Ball) grow(p.a - Vec3{p.r, p.r, p.r}, p.a + Vec3{p.r, p.r, p.r});
+    if (p.kind == Primitive::Kind::Mesh) {
+      // The mesh's local bounds, through its current pose (the eight corners).
+      const Vec3 ml = p.mesh->lo(), mh = p.mesh->hi();
+      for (int c = 0; c < 8; ++c) {
+        const Vec3 q{(c & 1) ? mh.x : ml.x, (c & 2) ? mh.y : ml.y, (c & 4) ? mh.z : ml.z};
+        const Vec3 w = p.a + p.rx * q.x + p.ry * q.y + p.rz * q.z;
+        grow(w, w);
+      }
+    }
   }
   if (lo.x > hi.x) lo = {-1, -1, -1}, hi = {1, 1, 1};
   r->m_camera.frame({lo.x, lo.y, lo.z}, {hi.x, hi.y, hi.z});
@@ -43,9 +52,28 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(const World& inWorl
     const glm::vec4 colour = p.kind == Primitive::Kind::OpenBox ? glm::vec4(0.75f, 0.85f, 0.95f, 0.14f)
                              : p.kind == Primitive::Kind::Ball  ? glm::vec4(0.85f, 0.55f, 0.35f, 1.0f)
                                                                 : glm::vec4(0.45f, 0.45f, 0.48f, 1.0f);
+    if (p.kind == Primitive::Kind::Mesh) {
+      // Uploaded in its own frame and placed by its model matrix, so a moving body only changes a matrix.
+      r->m_posed.emplace_back(k, r->m_meshes->count());
+      r->m_meshes->add(*p.surface, glm::vec4(0.93f, 0.93f, 0.9f, 1.0f));
+      continue;
+    }
     r->m_meshes->add(meshesOfColliders[k], colour);
   }
+  r->updatePoses(inWorld.primitives());
   return r;
+}
+
+void SceneRenderer::updatePoses(const std::vector<Primitive>& inPrims) {
+  for (const auto& [prim, mesh] : m_posed) {
+    const Primitive& p = inPrims[prim];
+    glm::mat4 m(1.0f);
+    m[0] = glm::vec4(p.rx.x, p.rx.y, p.rx.z, 0.0f);
+    m[1] = glm::vec4(p.ry.x, p.ry.y, p.ry.z, 0.0f);
+    m[2] = glm::vec4(p.rz.x, p.rz.y, p.rz.z, 0.0f);
+    m[3] = glm::vec4(p.a.x, p.a.y, p.a.z, 1.0f);
+    m_meshes->meshes()[mesh].model = m;
+  }
 }
 
 Result<bool> SceneRenderer::addStl(const std::string& inPath) {

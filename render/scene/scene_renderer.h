@@ -40,6 +40,8 @@ class SceneRenderer {
   Result<bool> addStl(const std::string& inPath);
   /// A camera that frames the scene's blocks and colliders.
   OrbitCamera defaultCamera() const { return m_camera; }
+  /// Moves the drawn mesh colliders to the primitives' current poses (moving bodies); call between steps.
+  void updatePoses(const std::vector<Primitive>& inPrims);
 
  private:
   SceneRenderer() = default;
@@ -48,6 +50,7 @@ class SceneRenderer {
   std::unique_ptr<TextOverlay> m_text;
   TaskPool m_pool{2};
   OrbitCamera m_camera;
+  std::vector<std::pair<std::size_t, std::size_t>> m_posed;  // (primitive, GPU mesh) of mesh colliders
 };
 
 }  // namespace sph::gl

@@ -136,6 +136,25 @@ float WallKernelTable::lookup(const std::vector<float>& inT, float inD) const {
   return inT[i] + (inT[i + 1] - inT[i]) * f;
 }
 
+Vec3 rotateAbout(Vec3 inV, Vec3 inK, float inRadians) {
+  const float cs = std::cos(inRadians), sn = std::sin(inRadians);
+  const Vec3 kxv{inK.y * inV.z - inK.z * inV.y, inK.z * inV.x - inK.x * inV.z, inK.x * inV.y - inK.y * inV.x};
+  return inV * cs + kxv * sn + inK * (dot(inK, inV) * (1.0f - cs));
+}
+
+void movePrimitive(Primitive& ioP, const ColliderDesc& inC, double inT) {
+  if (ioP.kind != Primitive::Kind::Mesh || !inC.motion.active()) return;
+  float deg, degPerS;
+  inC.motion.at(inT, deg, degPerS);
+  const Vec3 k = normalize(inC.motion.axis);
+  const float th = deg * 3.14159265f / 180.0f;
+  ioP.rx = rotateAbout(ioP.baseRx, k, th);
+  ioP.ry = rotateAbout(ioP.baseRy, k, th);
+  ioP.rz = rotateAbout(ioP.baseRz, k, th);
+  ioP.a = ioP.pivot + rotateAbout(ioP.baseA - ioP.pivot, k, th);
+  ioP.omega = k * (degPerS * 3.14159265f / 180.0f);
+}
+
 Result<std::vector<Primitive>> buildPrimitives(const std::vector<ColliderDesc>& inColliders, float inSpacing, float inH) {
   std::vector<Primitive> out;
   Errors errors;
@@ -184,16 +203,14 @@ Result<std::vector<Primitive>> buildPrimitives(const std::vector<ColliderDesc>& 
         }
         p.kind = Primitive::Kind::Mesh;
         p.a = c.position;
-        // Rotation about a unit axis by an angle (Rodrigues): the local axes in world coordinates.
+        // The local axes in world coordinates.
         const Vec3 k = normalize(c.rotationAxis);
-        const float th = c.rotationDegrees * 3.14159265f / 180.0f, cs = std::cos(th), sn = std::sin(th);
-        auto rot = [&](Vec3 inV) {
-          const Vec3 kxv{k.y * inV.z - k.z * inV.y, k.z * inV.x - k.x * inV.z, k.x * inV.y - k.y * inV.x};
-          return inV * cs + kxv * sn + k * (dot(k, inV) * (1.0f - cs));
-        };
-        p.rx = rot({1, 0, 0});
-        p.ry = rot({0, 1, 0});
-        p.rz = rot({0, 0, 1});
+        const float th = c.rotationDegrees * 3.14159265f / 180.0f;
+        p.rx = p.baseRx = rotateAbout({1, 0, 0}, k, th);
+        p.ry = p.baseRy = rotateAbout({0, 1, 0}, k, th);
+        p.rz = p.baseRz = rotateAbout({0, 0, 1}, k, th);
+        p.baseA = c.position;
+        p.pivot = c.motion.pivot;
         p.mesh = std::move(sdf.value());
         p.surface = std::make_shared<const IndexedMesh>(std::move(mesh));
         out.push_back(std::move(p));

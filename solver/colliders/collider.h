@@ -32,6 +32,14 @@ struct Primitive {
   Vec3 b;                 ///< half-space: unit normal (out of the solid); open box: inner max corner
   Vec3 rx{1, 0, 0}, ry{0, 1, 0}, rz{0, 0, 1};  ///< mesh: rotation, the local axes in world coordinates
   std::shared_ptr<const MeshSdf> mesh;       ///< mesh: its distance field in the local frame
+  Vec3 baseA, baseRx{1, 0, 0}, baseRy{0, 1, 0}, baseRz{0, 0, 1};  ///< mesh: the pose before any motion
+  Vec3 pivot, omega;      ///< moving mesh: rotation pivot and angular velocity [rad/s] (zero when static)
+
+  /// Velocity of the solid at a world point (zero for static solids).
+  Vec3 velocityAt(Vec3 inX) const {
+    const Vec3 r = inX - pivot;
+    return {omega.y * r.z - omega.z * r.y, omega.z * r.x - omega.x * r.z, omega.x * r.y - omega.y * r.x};
+  }
   std::shared_ptr<const IndexedMesh> surface;  ///< mesh: its triangles in the local frame (for drawing)
   float r = 0.0f;         ///< ball: radius; open box: wall thickness
   float restitution = 0.0f;
@@ -62,6 +70,11 @@ class WallKernelTable {
   float m_h = 1.0f;
   std::vector<float> m_phi, m_dphi;
 };
+
+/// Rotates a point or direction about a unit axis by an angle [rad] (Rodrigues).
+Vec3 rotateAbout(Vec3 inV, Vec3 inUnitAxis, float inRadians);
+/// Poses a moving mesh primitive for time t from its collider's motion (no-op without one).
+void movePrimitive(Primitive& ioP, const ColliderDesc& inC, double inT);
 
 /// Expands scene colliders into primitives; mesh colliders load their STL files and build distance fields
 /// with cells of inSpacing / 2 and a band of 1.5 inH (errors name the file and the reason).

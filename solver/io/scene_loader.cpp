@@ -223,6 +223,62 @@ void readBlocks(Reader& ioR, const Json& inJ, float inSpacing, std::vector<Block
     ioR.error("/blocks", "the blocks hold about " + fmt(total) + " particles (limit 5e7); raise /fluid/spacing");
 }
 
+void readMotion(Reader& ioR, const Json& inJ, const std::string& inPath, MotionDesc& outM) {
+  if (!ioR.object(inJ, inPath, {"pivot", "axis", "keys"})) return;
+  ioR.vec3(inJ, "pivot", inPath, outM.pivot, true);
+  ioR.vec3(inJ, "axis", inPath, outM.axis, true);
+  if (length(outM.axis) < 1e-6f) ioR.error(inPath + "/axis", "must not be the zero vector");
+  if (!inJ.contains("keys") || !inJ["keys"].is_array() || inJ["keys"].empty()) {
+    ioR.error(inPath + "/keys", "expected a non-empty array of [time_s, angle_deg] pairs");
+    return;
+  }
+  const Json& keys = inJ["keys"];
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    const std::string kp = inPath + "/keys/" + std::to_string(k);
+    if (!keys[k].is_array() || keys[k].size() != 2 || !keys[k][0].is_number() || !keys[k][1].is_number()) {
+      ioR.error(kp, "expected [time_s, angle_deg], found " + typeName(keys[k]));
+      continue;
+    }
+    const double t = keys[k][0].get<double>(), a = keys[k][1].get<double>();
+    if (!std::isfinite(t) || !std::isfinite(a) || std::abs(a) > 3600) {
+      ioR.error(kp, "time and angle must be finite, the angle within +-3600 degrees");
+      continue;
+    }
+    if (!outM.keys.empty() && !(t > outM.keys.back().first)) {
+      ioR.error(kp, "times must increase strictly (previous key at " + fmt(outM.keys.back().first) + " s)");
+      continue;
+    }
+    outM.keys.emplace_back(static_cast<float>(t), static_cast<float>(a));
+  }
+}
+
+void readEmitters(Reader& ioR, const Json& inJ, std::size_t inColliders, std::vector<EmitterDesc>& outE) {
+  if (!inJ.is_array()) {
+    ioR.error("/emitters", "expected an array of emitters, found " + typeName(inJ));
+    return;
+  }
+  for (std::size_t k = 0; k < inJ.size(); ++k) {
+    const std::string p = "/emitters/" + std::to_string(k);
+    EmitterDesc e;
+    if (!ioR.object(inJ[k], p, {"collider", "position", "direction", "radius", "rate", "start_angle", "full_angle",
+                                "volume"}))
+      continue;
+    ioR.integer(inJ[k], "collider", p, e.collider, -1, 100000);
+    if (e.collider >= int(inColliders))
+      ioR.error(p + "/collider", "no collider " + std::to_string(e.collider) + " (the scene has " +
+                                     std::to_string(inColliders) + "); -1 fixes the emitter in the world");
+    ioR.vec3(inJ[k], "position", p, e.position, true);
+    ioR.vec3(inJ[k], "direction", p, e.direction, true);
+    if (length(e.direction) < 1e-6f) ioR.error(p + "/direction", "must not be the zero vector");
+    ioR.number(inJ[k], "radius", p, e.radius, 1e-5, 10.0, true);
+    ioR.number(inJ[k], "rate", p, e.rate, 1e-9, 100.0, true, "full flow in m^3/s");
+    ioR.number(inJ[k], "start_angle", p, e.startAngle, -3600, 3600);
+    ioR.number(inJ[k], "full_angle", p, e.fullAngle, -3600, 3600);
+    ioR.number(inJ[k], "volume", p, e.volume, 1e-9, 1e3, true, "total volume to emit in m^3");
+    outE.push_back(e);
+  }
+}
+
 void readColliders(Reader& ioR, const Json& inJ, float inSpacing, const std::string& inSceneDir,
                    std::vector<ColliderDesc>& outC) {
   if (!inJ.is_array()) {
@@ -264,7 +320,8 @@ void readColliders(Reader& ioR, const Json& inJ, float inSpacing, const std::str
         break;
       case ColliderType::Mesh:
         ioR.object(j, p, {"type", "file", "scale", "position", "rotation_axis", "rotation_degrees", "thickness",
-                          "restitution", "friction"});
+                          "restitution", "friction", "motion"});
+        if (j.contains("motion")) readMotion(ioR, j["motion"], p + "/motion", c.motion);
         ioR.string(j, "file", p, c.file);
         if (c.file.empty()) {
           ioR.error(p + "/file", "missing required STL path (relative to the scene file)");
@@ -339,7 +396,7 @@ Result<SceneDesc> parseScene(const std::string& inText, const std::string& inFil
   }
   SceneDesc s;
   if (!r.object(root, "", {"name", "duration", "frame_rate", "gravity", "fluid", "solver", "neighbor_mode", "blocks",
-                            "colliders", "effects", "output"}))
+                            "colliders", "effects", "emitters", "output"}))
     return r.errors;
   r.string(root, "name", "", s.name);
   r.number(root, "duration", "", s.duration, 1e-6, 1e5, true, "simulated seconds");
@@ -349,15 +406,14 @@ Result<SceneDesc> parseScene(const std::string& inText, const std::string& inFil
   if (root.contains("solver")) readSolver(r, root["solver"], s.solver);
   const int mode = r.choice(root, "neighbor_mode", "", {"exact", "same_cell_only"}, false);
   if (mode >= 0) s.neighborMode = static_cast<NeighborMode>(mode);
-  if (root.contains("blocks")) {
-    readBlocks(r, root["blocks"], s.fluid.spacing, s.blocks);
-  } else {
-    r.error("/blocks", "missing: a scene needs at least one fluid block");
-  }
+  if (root.contains("blocks")) readBlocks(r, root["blocks"], s.fluid.spacing, s.blocks);
   const std::size_t slash = inFileName.find_last_of('/');
   const std::string sceneDir = slash == std::string::npos ? std::string(".") : inFileName.substr(0, slash);
   if (root.contains("colliders")) readColliders(r, root["colliders"], s.fluid.spacing, sceneDir, s.colliders);
   if (root.contains("effects")) readEffects(r, root["effects"], s.effects);
+  if (root.contains("emitters")) readEmitters(r, root["emitters"], s.colliders.size(), s.emitters);
+  if (!root.contains("blocks") && !root.contains("emitters"))
+    r.error("/blocks", "missing: a scene needs at least one fluid block (or an emitter)");
   if (root.contains("output")) {
     const Json& o = root["output"];
     if (r.object(o, "/output", {"ply", "csv", "every"})) {

@@ -177,17 +177,20 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
     CollideResult r;
     // The velocity response at a contact with normal n: keep restitution * |vn| outwards; tangentially a
     // Coulomb-like loss proportional to the normal impulse, never reversing the sliding direction.
+    // Velocities relative to the solid's own (a moving mesh's wall velocity).
     auto respond = [&](uint32_t inI, const Primitive& inP, Vec3 inN) {
-      const float vn = ioV.vx[inI] * inN.x + ioV.vy[inI] * inN.y + ioV.vz[inI] * inN.z;
+      const Vec3 w = inP.velocityAt({ioV.x[inI], ioV.y[inI], ioV.z[inI]});
+      const float rx = ioV.vx[inI] - w.x, ry = ioV.vy[inI] - w.y, rz = ioV.vz[inI] - w.z;
+      const float vn = rx * inN.x + ry * inN.y + rz * inN.z;
       if (vn >= 0.0f) return;
-      const float tx = ioV.vx[inI] - vn * inN.x, ty = ioV.vy[inI] - vn * inN.y, tz = ioV.vz[inI] - vn * inN.z;
+      const float tx = rx - vn * inN.x, ty = ry - vn * inN.y, tz = rz - vn * inN.z;
       const float vt = std::sqrt(tx * tx + ty * ty + tz * tz);
       const float impulse = (1.0f + inP.restitution) * -vn;
       const float keep = vt > 0.0f ? std::max(0.0f, 1.0f - inP.friction * impulse / vt) : 0.0f;
       const float vnNew = -inP.restitution * vn;
-      ioV.vx[inI] = tx * keep + vnNew * inN.x;
-      ioV.vy[inI] = ty * keep + vnNew * inN.y;
-      ioV.vz[inI] = tz * keep + vnNew * inN.z;
+      ioV.vx[inI] = w.x + tx * keep + vnNew * inN.x;
+      ioV.vy[inI] = w.y + ty * keep + vnNew * inN.y;
+      ioV.vz[inI] = w.z + tz * keep + vnNew * inN.z;
     };
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       if (!(std::isfinite(ioV.x[i]) && std::isfinite(ioV.y[i]) && std::isfinite(ioV.z[i]) &&

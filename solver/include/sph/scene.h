@@ -3,6 +3,7 @@
 // scenes/FORMAT.md.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,7 +50,30 @@ struct BlockDesc {
 /// Collider kinds.
 enum class ColliderType : uint8_t { Plane, Sphere, OpenBox, Mesh };
 
-/// A static solid. Fields not used by its type are ignored.
+/// A kinematic rotation about a pivot: the angle follows keyframes (time [s], angle [deg]), linear in
+/// between, held before the first and after the last. Applied after the collider's own rotation.
+struct MotionDesc {
+  Vec3 pivot;
+  Vec3 axis{0, 1, 0};
+  std::vector<std::pair<float, float>> keys;  ///< (time, degrees), strictly increasing times
+  bool active() const { return !keys.empty(); }
+  /// Angle [deg] and angular speed [deg/s] at time t.
+  void at(double inT, float& outDeg, float& outDegPerS) const {
+    outDeg = 0.0f, outDegPerS = 0.0f;
+    if (keys.empty()) return;
+    if (inT <= keys.front().first) { outDeg = keys.front().second; return; }
+    if (inT >= keys.back().first) { outDeg = keys.back().second; return; }
+    for (std::size_t k = 1; k < keys.size(); ++k) {
+      if (inT > keys[k].first) continue;
+      const float t0 = keys[k - 1].first, t1 = keys[k].first, a0 = keys[k - 1].second, a1 = keys[k].second;
+      outDegPerS = (a1 - a0) / (t1 - t0);
+      outDeg = a0 + outDegPerS * static_cast<float>(inT - t0);
+      return;
+    }
+  }
+};
+
+/// A solid (static, or a mesh moved by a MotionDesc). Fields not used by its type are ignored.
 struct ColliderDesc {
   ColliderType type = ColliderType::Plane;
   Vec3 point;               ///< plane: a point on it
@@ -63,6 +87,7 @@ struct ColliderDesc {
   Vec3 position;            ///< mesh: where its local origin goes
   Vec3 rotationAxis{0, 0, 1};  ///< mesh: rotation axis
   float rotationDegrees = 0.0f;  ///< mesh: rotation about the axis, applied before the translation
+  MotionDesc motion;        ///< mesh: optional kinematic rotation over time
   float restitution = 0.0f; ///< normal velocity kept on impact, 0..1
   float friction = 0.1f;    ///< tangential velocity removed per unit normal impulse, 0..1
 };
@@ -71,6 +96,20 @@ struct ColliderDesc {
 struct EffectDesc {
   std::string type;
   std::vector<std::pair<std::string, float>> params;
+};
+
+/// A source of fluid on a disc, fixed in the frame of a collider (e.g. a teapot's spout) or in the world.
+/// The flow follows that collider's motion angle: none below start_angle, rising linearly to `rate` at
+/// full_angle; the exit speed is the flow over the disc's area (continuity). It stops when `volume` is spent.
+struct EmitterDesc {
+  int collider = -1;        ///< index into colliders whose frame it moves with; -1 = world
+  Vec3 position;            ///< disc centre in that frame [m]
+  Vec3 direction{0, 0, -1}; ///< exit direction in that frame
+  float radius = 0.005f;    ///< disc radius [m]
+  float rate = 5e-5f;       ///< full flow [m^3/s]
+  float startAngle = 0.0f;  ///< motion angle [deg] where the flow starts
+  float fullAngle = 0.0f;   ///< motion angle [deg] of full flow (<= start_angle: full flow always)
+  float volume = 1e-4f;     ///< total volume to emit [m^3]
 };
 
 /// What the headless runner writes.
@@ -92,6 +131,7 @@ struct SceneDesc {
   std::vector<BlockDesc> blocks;
   std::vector<ColliderDesc> colliders;
   std::vector<EffectDesc> effects;
+  std::vector<EmitterDesc> emitters;
   OutputDesc output;
 };
 

@@ -16,6 +16,7 @@
 #include "core/parallel.h"
 #include "core/result.h"
 #include "effects/effect.h"
+#include "emitters/emitter.h"
 #include "grid/cell_grid.h"
 #include "particles/particle_store.h"
 #include "pressure/dfsph_solver.h"
@@ -37,6 +38,7 @@ struct FrameStats {
   float surgeFront = 0;           ///< max x of the fluid minus the first block's min x [m]
   float columnHeight = 0;         ///< max z near the first block's min-x wall minus its min z [m]
   uint64_t densityIterations = 0, divergenceIterations = 0;  ///< DFSPH iterations since creation
+  uint64_t emitted = 0;           ///< particles the emitters have added since creation
 };
 
 /// One SPH simulation.
@@ -60,6 +62,7 @@ class World {
   const TaskPool& pool() const { return m_pool; }
   const CellGrid& grid() const { return m_grid; }
   const std::vector<Primitive>& primitives() const { return m_prims; }
+  const std::vector<Emitter>& emitters() const { return m_emitters; }
   /// Effects created from the scene, in run order.
   const std::vector<std::unique_ptr<Effect>>& effects() const { return m_effects; }
   /// Accumulated stage times since creation or resetStageTimes().
@@ -83,6 +86,8 @@ class World {
   void applyNonPressureForces();
   float chooseTimeStep(float inMaxDt, StepStatus& ioStatus);
   void collidePass(float inDt, StepStatus& ioStatus);
+  void poseBodies(double inT);
+  void emitPass(float inDt);
 
   SceneDesc m_scene;
   TaskPool m_pool;
@@ -92,6 +97,8 @@ class World {
   WallKernelTable m_wallTable;
   std::vector<std::unique_ptr<Effect>> m_effects;
   std::unique_ptr<DfsphSolver> m_dfsph;  ///< only for DFSPH scenes
+  std::vector<Emitter> m_emitters;
+  uint32_t m_nextId = 0;
   ColumnId m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz;
   float m_h = 0, m_cs = 0, m_tait = 0, m_lastDt = 0;
   double m_time = 0;

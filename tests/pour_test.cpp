@@ -1,0 +1,54 @@
+// The pour (scenes/pour.json): a tilting teapot with a spout emitter pours into the teacup. Nothing is
+// lost (particles = emitted), nothing ends a step inside a wall, and the tea is in the cup, in flight or
+// spilled on the table, with the spill counted.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "io/scene_loader.h"
+#include "physics_checks.h"
+
+namespace sph {
+namespace {
+
+TEST(PourHeavy, TeaLeavesTheSpoutAndFillsTheCup) {
+  auto scene = loadScene(SPH_SCENES_DIR "/pour.json");
+  ASSERT_TRUE(scene.ok()) << scene.message();
+  auto w = test::make(scene.value());
+  ASSERT_TRUE(w);
+  EXPECT_EQ(w->particles().size(), 0u) << "the pot starts full, the scene empty";
+  const float r = 0.5f * scene.value().fluid.spacing;
+  for (int frame = 1; frame <= 25; ++frame) {  // 2.5 s: the pour is under way
+    const StepStatus st = w->advanceTo(frame * 0.1);
+    ASSERT_EQ(st.flags & kNonFinite, 0u);
+    const ParticleStore& s = w->particles();
+    ASSERT_EQ(uint64_t(s.size()), w->stats().emitted) << "particles lost or created";
+    for (uint32_t i = 0; i < s.size(); ++i)
+      for (const Primitive& p : w->primitives()) {
+        Vec3 n;
+        ASSERT_GE(p.distance(s.floats(ParticleStore::kPosX)[i], s.floats(ParticleStore::kPosY)[i],
+                             s.floats(ParticleStore::kPosZ)[i], n),
+                  r * (1.0f - 1e-3f))
+            << "particle " << i << " inside collider " << (&p - w->primitives().data()) << " at frame " << frame
+            << " at (" << s.floats(ParticleStore::kPosX)[i] << ", " << s.floats(ParticleStore::kPosY)[i] << ", "
+            << s.floats(ParticleStore::kPosZ)[i] << ")";
+      }
+  }
+  const ParticleStore& s = w->particles();
+  uint32_t cup = 0, spilled = 0, flight = 0;
+  for (uint32_t i = 0; i < s.size(); ++i) {
+    const float x = s.floats(ParticleStore::kPosX)[i], y = s.floats(ParticleStore::kPosY)[i],
+                z = s.floats(ParticleStore::kPosZ)[i];
+    const float rad = std::sqrt(x * x + y * y);
+    if (rad < 0.038f && z > 0.006f && z < 0.0615f) ++cup;
+    else if (z < 0.01f) ++spilled;
+    else ++flight;
+  }
+  EXPECT_EQ(cup + spilled + flight, s.size());
+  EXPECT_GT(s.size(), 1000u) << "the spout must have poured";
+  EXPECT_GT(cup, 0.8 * s.size()) << cup << " in the cup, " << flight << " in flight, " << spilled << " spilled";
+  EXPECT_LT(spilled, 0.02 * s.size()) << spilled << " spilled on the table";
+}
+
+}  // namespace
+}  // namespace sph
