@@ -8,7 +8,7 @@ kPackages=(
   libtbb-dev libxsimd-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   libglfw3-dev python3-glad libegl-dev libgl-dev libstb-dev libglm-dev
-  xvfb xauth libgl1-mesa-dri libegl-mesa0 libglx-mesa0 ffmpeg
+  xvfb xauth libgl1-mesa-dri libegl-mesa0 libglx-mesa0 ffmpeg gnuplot-nox
 )
 
 missing=()
