@@ -119,6 +119,12 @@ float MeshSdf::distance(Vec3 inP, Vec3& outN) const {
     return m_band;
   }
   const float d = trilinear(inP);
+  // Beyond the support radius (2/3 of the band) no caller uses the normal: the wall term ignores d >= h
+  // and contacts need d < s / 2. Most particles are there, so the six extra samples are skipped.
+  if (d > (2.0f / 3.0f) * m_band) {
+    outN = {0, 0, 1};
+    return d;
+  }
   // Normal: central differences of the interpolated field (half a cell apart).
   const float e = 0.5f * m_cell;
   const Vec3 g{trilinear(inP + Vec3{e, 0, 0}) - trilinear(inP - Vec3{e, 0, 0}),

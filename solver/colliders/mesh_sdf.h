@@ -30,7 +30,8 @@ class MeshSdf {
   /// would exceed 64 M nodes.
   static Result<std::shared_ptr<const MeshSdf>> build(const IndexedMesh& inMesh, const Params& inParams);
 
-  /// Distance (negative inside the solid) and unit normal (grad of the field) at a local point.
+  /// Distance (negative inside the solid) and unit normal (grad of the field) at a local point. Farther
+  /// than 2/3 of the band (the support radius, as World builds it) the normal is not computed: (0, 0, 1).
   float distance(Vec3 inP, Vec3& outN) const;
   float band() const { return m_band; }
   Vec3 lo() const { return m_origin; }
