@@ -147,7 +147,14 @@ StepStatus World::step(float inMaxDt) {
   // Moving bodies take their pose for the start of the step; after it, emitters add the fluid that
   // left them during it (the new particles join the next step's sort).
   poseBodies(m_time);
+  const Clock::time_point start = Clock::now();
   const StepStatus s = m_dfsph ? stepDfsph(inMaxDt) : stepWcsph(inMaxDt);
+  // The bookkeeping both sequences share.
+  m_time += s.dt;
+  m_lastDt = s.dt;
+  ++m_steps;
+  ++m_times.steps;
+  m_times.total += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   if (!m_emitters.empty()) {
     poseBodies(m_time);
     emitPass(s.dt);
@@ -172,7 +179,6 @@ StepStatus World::stepWcsph(float inMaxDt) {
   StepStatus status;
   StageTimer timer;
   StageTimes& t = m_times;
-  const Clock::time_point start = Clock::now();
 
   // 1. Sort by cell: afterwards every column is in cell order and the grid's runs index it.
   sortByCell();
@@ -209,11 +215,6 @@ StepStatus World::stepWcsph(float inMaxDt) {
   collidePass(dt, status);
   timer.lap(t.collide);
 
-  m_time += dt;
-  m_lastDt = dt;
-  ++m_steps;
-  ++t.steps;
-  t.total += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   return status;
 }
 
@@ -221,7 +222,6 @@ StepStatus World::stepDfsph(float inMaxDt) {
   StepStatus status;
   StageTimer timer;
   StageTimes& t = m_times;
-  const Clock::time_point start = Clock::now();
   const SolverDesc& s = m_scene.solver;
 
   // 1. Sort by cell.
@@ -268,11 +268,6 @@ StepStatus World::stepDfsph(float inMaxDt) {
   collidePass(dt, status);
   timer.lap(t.collide);
 
-  m_time += dt;
-  m_lastDt = dt;
-  ++m_steps;
-  ++t.steps;
-  t.total += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
   return status;
 }
 
