@@ -19,7 +19,9 @@ target_include_directories(sph_glad PUBLIC ${SPH_GLAD_DIR}/include)
 
 # Shaders are embedded as string literals generated from render/shaders/*.glsl.
 set(SPH_SHADERS sphere_impostor.vert sphere_impostor.frag sphere_mesh.vert sphere_mesh.frag mesh.vert mesh.frag
-                text.vert text.frag)
+                text.vert text.frag fullscreen.vert lighting.glsl mesh_lit.vert mesh_lit.frag shadow_depth.vert
+                shadow_depth.frag fluid_depth.frag fluid_thickness.frag fluid_smooth.frag fluid_composite.frag
+                tonemap.frag background.frag)
 set(SPH_SHADER_SOURCES)
 foreach(shader ${SPH_SHADERS})
   set(in ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${shader})
@@ -35,6 +37,8 @@ add_library(sph_render STATIC
   gl/gl_context.cpp
   gl/program.cpp
   gl/mapped_ring.cpp
+  gl/render_target.cpp
+  fluid/fluid_renderer.cpp
   spheres/sphere_renderer.cpp
   spheres/icosphere.cpp
   mesh/mesh_renderer.cpp
@@ -42,6 +46,7 @@ add_library(sph_render STATIC
   scene/collider_meshes.cpp
   scene/text_overlay.cpp
   scene/scene_renderer.cpp
+  scene/realistic_renderer.cpp
   capture/frame_capture.cpp
   ${SPH_SHADER_SOURCES}
 )

@@ -49,9 +49,10 @@ set_tests_properties(cli.run_short PROPERTIES LABELS fast PASS_REGULAR_EXPRESSIO
 # GL tests: real rendering on Mesa, headless EGL and a GLFW window under Xvfb (tools/test.sh runs ctest
 # under xvfb-run; without a display the window test fails, it never skips).
 if(SPH_BUILD_RENDER)
-  add_executable(sph_render_tests render_test.cpp test_scenes.h)
+  add_executable(sph_render_tests render_test.cpp tea_render_test.cpp test_scenes.h)
   target_link_libraries(sph_render_tests PRIVATE sph_render GTest::gtest GTest::gtest_main)
-  target_compile_definitions(sph_render_tests PRIVATE SPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_compile_definitions(sph_render_tests PRIVATE SPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                                    SPH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
   gtest_discover_tests(sph_render_tests PROPERTIES LABELS "gl" DISCOVERY_TIMEOUT 60)
   # The two programs end to end: headless frames (EGL) and the viewer in a window (needs the X server).
   add_test(NAME gl.render_frames COMMAND teapour_render ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_tank.json

@@ -2,7 +2,8 @@
 // resolution and frame rate, and to an MP4 when ffmpeg is installed.
 //
 //   teapour_render <scene.json> [--out DIR] [--width W] [--height H] [--fps F] [--duration S]
-//                  [--mode impostor|icosphere] [--colour speed|density|pressure] [--threads N] [--no-mp4]
+//                  [--look tea|spheres] [--quality offline|realtime] [--mode impostor|icosphere]
+//                  [--colour speed|density|pressure] [--threads N] [--no-mp4] [--mesh FILE.stl ...]
 #include <malloc.h>
 
 #include <chrono>
@@ -21,10 +22,12 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: teapour_render <scene.json> [--out DIR] [--width W] [--height H] [--fps F] [--duration S]\n"
-    "                      [--mode impostor|icosphere] [--colour speed|density|pressure] [--threads N]\n"
-    "                      [--no-mp4] [--mesh FILE.stl ...]\n"
+    "                      [--look tea|spheres] [--quality offline|realtime] [--mode impostor|icosphere]\n"
+    "                      [--colour speed|density|pressure] [--threads N] [--no-mp4] [--mesh FILE.stl ...]\n"
     "Renders the scene headless (EGL) to DIR/frame_NNNNN.png (default out/<name>_frames) and DIR/<name>.mp4\n"
-    "when ffmpeg is on the PATH. Defaults: 1280x720, the scene's frame rate, impostors coloured by speed.\n"
+    "when ffmpeg is on the PATH. Defaults: 1280x720, the scene's frame rate, the realistic tea look at the\n"
+    "offline preset (2x2 supersampling, 6 filter iterations, 2048 shadow map). --look spheres is the\n"
+    "debugging view: impostors (or icospheres) coloured by speed, density or pressure.\n"
     "--mesh draws an STL model (binary or ASCII) in the scene, with smooth normals where vertices weld.\n";
 
 int fail(const std::string& inMsg) {
@@ -53,6 +56,8 @@ int main(int argc, char** argv) {
   bool mp4 = true;
   std::vector<std::string> meshes;
   sph::gl::ViewOptions view;
+  view.look = sph::gl::Look::Tea;
+  view.quality = sph::gl::qualityPreset("offline").value();
   for (int a = 2; a < argc; ++a) {
     const std::string arg = argv[a];
     const char* v = a + 1 < argc ? argv[a + 1] : nullptr;
@@ -73,6 +78,15 @@ int main(int argc, char** argv) {
     } else if (arg == "--threads") {
       if (!v || !number(v, 0, 1024, x) || x != std::floor(x)) return need("an integer from 0 to 1024");
       threads = int(x), ++a;
+    } else if (arg == "--look") {
+      if (v && !std::strcmp(v, "tea")) view.look = sph::gl::Look::Tea;
+      else if (v && !std::strcmp(v, "spheres")) view.look = sph::gl::Look::Spheres;
+      else return need("tea or spheres");
+      ++a;
+    } else if (arg == "--quality") {
+      auto q = sph::gl::qualityPreset(v ? v : "");
+      if (!v || !q) return need("offline or realtime");
+      view.quality = q.value(), ++a;
     } else if (arg == "--mode") {
       if (v && !std::strcmp(v, "impostor")) view.mode = sph::gl::SphereMode::Impostor;
       else if (v && !std::strcmp(v, "icosphere")) view.mode = sph::gl::SphereMode::Icosphere;

@@ -7,9 +7,9 @@
 namespace sph::gl {
 namespace {
 
-Result<GLuint> compile(const char* inName, GLenum inStage, const char* inSource) {
+Result<GLuint> compile(const char* inName, GLenum inStage, std::initializer_list<const char*> inSources) {
   const GLuint s = glCreateShader(inStage);
-  glShaderSource(s, 1, &inSource, nullptr);
+  glShaderSource(s, GLsizei(inSources.size()), inSources.begin(), nullptr);
   glCompileShader(s);
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -25,7 +25,11 @@ Result<GLuint> compile(const char* inName, GLenum inStage, const char* inSource)
 }  // namespace
 
 Result<Program> Program::create(const char* inName, const char* inVertex, const char* inFragment) {
-  auto vs = compile(inName, GL_VERTEX_SHADER, inVertex);
+  return create(inName, inVertex, {inFragment});
+}
+
+Result<Program> Program::create(const char* inName, const char* inVertex, std::initializer_list<const char*> inFragment) {
+  auto vs = compile(inName, GL_VERTEX_SHADER, {inVertex});
   if (!vs) return vs.errors();
   auto fs = compile(inName, GL_FRAGMENT_SHADER, inFragment);
   if (!fs) {

@@ -3,6 +3,8 @@
 
 #include <glad/gl.h>
 
+#include <initializer_list>
+
 #include "core/result.h"
 
 namespace sph::gl {
@@ -11,6 +13,9 @@ namespace sph::gl {
 class Program {
  public:
   static Result<Program> create(const char* inName, const char* inVertex, const char* inFragment);
+  /// Same, with the fragment stage compiled from several sources in order (shared code first, carrying
+  /// the #version line).
+  static Result<Program> create(const char* inName, const char* inVertex, std::initializer_list<const char*> inFragment);
   Program() = default;
   Program(Program&& ioOther) noexcept : m_id(ioOther.m_id) { ioOther.m_id = 0; }
   Program& operator=(Program&& ioOther) noexcept {

@@ -44,8 +44,17 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(const World& inWorl
   }
   if (lo.x > hi.x) lo = {-1, -1, -1}, hi = {1, 1, 1};
   r->m_camera.frame({lo.x, lo.y, lo.z}, {hi.x, hi.y, hi.z});
+  if (const CameraDesc& c = inWorld.scene().camera; c.set) {
+    r->m_camera.target = {c.target.x, c.target.y, c.target.z};
+    r->m_camera.yaw = glm::radians(c.yawDegrees);
+    r->m_camera.pitch = glm::radians(c.pitchDegrees);
+    r->m_camera.distance = c.distance;
+  }
+  r->m_lo = {lo.x, lo.y, lo.z};
+  r->m_hi = {hi.x, hi.y, hi.z};
   const float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
-  const auto meshesOfColliders = colliderMeshes(inWorld.primitives(), extent);
+  // Planes (the table) reach well past the frame so their edge stays out of view.
+  const auto meshesOfColliders = colliderMeshes(inWorld.primitives(), 4.0f * extent);
   for (std::size_t k = 0; k < meshesOfColliders.size(); ++k) {
     const Primitive& p = inWorld.primitives()[k];
     // Walls translucent (the fluid inside stays visible), solids opaque.
@@ -55,10 +64,14 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(const World& inWorl
     if (p.kind == Primitive::Kind::Mesh) {
       // Uploaded in its own frame and placed by its model matrix, so a moving body only changes a matrix.
       r->m_posed.emplace_back(k, r->m_meshes->count());
-      r->m_meshes->add(*p.surface, glm::vec4(0.93f, 0.93f, 0.9f, 1.0f));
+      r->m_meshes->add(*p.surface, glm::vec4(0.93f, 0.93f, 0.9f, 1.0f), glm::mat4(1.0f), Material::Porcelain);
       continue;
     }
-    r->m_meshes->add(meshesOfColliders[k], colour);
+    const Material material = p.kind == Primitive::Kind::OpenBox ? Material::Glass
+                              : p.kind == Primitive::Kind::HalfSpace ? Material::Table
+                                                                 : Material::Porcelain;
+    // The realistic look's table is wood; the sphere view keeps its grey.
+    r->m_meshes->add(meshesOfColliders[k], colour, glm::mat4(1.0f), material);
   }
   r->updatePoses(inWorld.primitives());
   return r;
@@ -95,6 +108,29 @@ void SceneRenderer::renderRegion(const Context& inCtx, const OrbitCamera& inCame
                                  uint32_t inCount, glm::vec2 inRange, float inParticleRadius,
                                  const ViewOptions& inOptions, const std::string& inText) {
   const int w = inCtx.width(), h = inCtx.height();
+  if (inOptions.look == Look::Tea) {
+    if (!m_realistic) {
+      auto created = RealisticRenderer::create();
+      if (!created) {
+        std::fprintf(stderr, "realistic look unavailable, drawing spheres: %s\n", created.message().c_str());
+        ViewOptions spheres = inOptions;
+        spheres.look = Look::Spheres;
+        renderRegion(inCtx, inCamera, inRegion, inCount, inRange, inParticleRadius, spheres, inText);
+        return;
+      }
+      m_realistic = std::move(created.value());
+    }
+    const glm::mat4 view = inCamera.view(), proj = inCamera.projection(float(w) / float(std::max(h, 1)));
+    RealisticFrame frame{view, proj, inCamera.eye(), m_spheres->ring().buffer(), GLintptr(inRegion.offset), inCount,
+                         2.0f * inParticleRadius, m_lo, m_hi};
+    if (auto ok = m_realistic->render(frame, *m_meshes, inOptions.quality, inCtx.framebuffer(), w, h); !ok)
+      std::fprintf(stderr, "realistic look: %s\n", ok.message().c_str());
+    m_spheres->ring().release(inRegion);
+    glBindFramebuffer(GL_FRAMEBUFFER, inCtx.framebuffer());
+    glViewport(0, 0, w, h);
+    if (!inText.empty()) m_text->draw(inText, 10.0f, 10.0f, 2.0f, w, h);
+    return;
+  }
   glBindFramebuffer(GL_FRAMEBUFFER, inCtx.framebuffer());
   glViewport(0, 0, w, h);
   const float clear[4] = {inOptions.background.r, inOptions.background.g, inOptions.background.b, 1.0f};

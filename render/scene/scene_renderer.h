@@ -9,14 +9,21 @@
 #include "gl/gl_context.h"
 #include "mesh/mesh_renderer.h"
 #include "scene/camera.h"
+#include "scene/realistic_renderer.h"
 #include "scene/text_overlay.h"
 #include "spheres/sphere_renderer.h"
 #include "sph/world.h"
 
 namespace sph::gl {
 
+/// What a frame shows the fluid as: the debugging spheres or the realistic tea (screen-space fluid,
+/// porcelain, shadows, tone mapping).
+enum class Look : uint8_t { Spheres, Tea };
+
 /// Per-frame drawing options.
 struct ViewOptions {
+  Look look = Look::Spheres;
+  Quality quality;              ///< the realistic look's preset
   SphereMode mode = SphereMode::Impostor;
   ColourBy colour = ColourBy::Speed;
   bool fixedRange = false;      ///< use range instead of the frame's min/max
@@ -40,6 +47,8 @@ class SceneRenderer {
   Result<bool> addStl(const std::string& inPath);
   /// A camera that frames the scene's blocks and colliders.
   OrbitCamera defaultCamera() const { return m_camera; }
+  /// The realistic look's renderer (created on first use), e.g. to profile its passes; null before.
+  RealisticRenderer* realistic() { return m_realistic.get(); }
   /// Moves the drawn mesh colliders to the primitives' current poses (moving bodies); call between steps.
   void updatePoses(const std::vector<Primitive>& inPrims);
 
@@ -48,6 +57,8 @@ class SceneRenderer {
   std::unique_ptr<SphereRenderer> m_spheres;
   std::unique_ptr<MeshRenderer> m_meshes;
   std::unique_ptr<TextOverlay> m_text;
+  std::unique_ptr<RealisticRenderer> m_realistic;
+  glm::vec3 m_lo{-1.0f}, m_hi{1.0f};  // the scene's bounds (shadow map)
   TaskPool m_pool{2};
   OrbitCamera m_camera;
   std::vector<std::pair<std::size_t, std::size_t>> m_posed;  // (primitive, GPU mesh) of mesh colliders

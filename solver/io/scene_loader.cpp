@@ -396,7 +396,7 @@ Result<SceneDesc> parseScene(const std::string& inText, const std::string& inFil
   }
   SceneDesc s;
   if (!r.object(root, "", {"name", "duration", "frame_rate", "gravity", "fluid", "solver", "neighbor_mode", "blocks",
-                            "colliders", "effects", "emitters", "output"}))
+                            "colliders", "effects", "emitters", "output", "camera"}))
     return r.errors;
   r.string(root, "name", "", s.name);
   r.number(root, "duration", "", s.duration, 1e-6, 1e5, true, "simulated seconds");
@@ -420,6 +420,16 @@ Result<SceneDesc> parseScene(const std::string& inText, const std::string& inFil
       r.boolean(o, "ply", "/output", s.output.ply);
       r.boolean(o, "csv", "/output", s.output.csv);
       r.integer(o, "every", "/output", s.output.every, 1, 1000000);
+    }
+  }
+  if (root.contains("camera")) {
+    const Json& c = root["camera"];
+    if (r.object(c, "/camera", {"target", "yaw", "pitch", "distance"})) {
+      s.camera.set = true;
+      r.vec3(c, "target", "/camera", s.camera.target, true);
+      r.number(c, "yaw", "/camera", s.camera.yawDegrees, -360.0f, 360.0f, false, "degrees about z from +x");
+      r.number(c, "pitch", "/camera", s.camera.pitchDegrees, -89.0f, 89.0f, false, "degrees above the horizon");
+      r.number(c, "distance", "/camera", s.camera.distance, 1e-3f, 1e4f, true, "metres from the target");
     }
   }
   if (!r.errors.empty()) return r.errors;

@@ -119,6 +119,15 @@ struct OutputDesc {
   int every = 1;       ///< write every n-th frame
 };
 
+/// Where the renderers' default camera looks from (an orbit about a target, z up); unset: framed to fit.
+struct CameraDesc {
+  bool set = false;
+  Vec3 target{0, 0, 0};
+  float yawDegrees = -35.0f;   ///< about z, from +x
+  float pitchDegrees = 25.0f;  ///< above the xy plane
+  float distance = 1.0f;       ///< metres from the target
+};
+
 /// A whole scene.
 struct SceneDesc {
   std::string name = "scene";
@@ -133,6 +142,7 @@ struct SceneDesc {
   std::vector<EffectDesc> effects;
   std::vector<EmitterDesc> emitters;
   OutputDesc output;
+  CameraDesc camera;
 };
 
 }  // namespace sph

@@ -1,0 +1,159 @@
+// Screen-space fluid passes; see fluid_renderer.h.
+#include "fluid/fluid_renderer.h"
+
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "fluid_composite_frag.h"
+#include "fluid_depth_frag.h"
+#include "fluid_smooth_frag.h"
+#include "fluid_thickness_frag.h"
+#include "fullscreen_vert.h"
+#include "lighting_glsl.h"
+#include "sphere_impostor_vert.h"
+
+namespace sph::gl {
+
+Result<std::unique_ptr<FluidRenderer>> FluidRenderer::create() {
+  std::unique_ptr<FluidRenderer> r(new FluidRenderer());
+  auto depth = Program::create("fluid_depth", k_sphere_impostor_vert, k_fluid_depth_frag);
+  if (!depth) return depth.errors();
+  auto thick = Program::create("fluid_thickness", k_sphere_impostor_vert, k_fluid_thickness_frag);
+  if (!thick) return thick.errors();
+  auto smooth = Program::create("fluid_smooth", k_fullscreen_vert, k_fluid_smooth_frag);
+  if (!smooth) return smooth.errors();
+  auto comp = Program::create("fluid_composite", k_fullscreen_vert, {k_lighting_glsl, k_fluid_composite_frag});
+  if (!comp) return comp.errors();
+  r->m_depthProg = std::move(depth.value());
+  r->m_thicknessProg = std::move(thick.value());
+  r->m_smoothProg = std::move(smooth.value());
+  r->m_compositeProg = std::move(comp.value());
+  // Same instance layout as the sphere view: one vec4 per particle from binding 0.
+  glCreateVertexArrays(1, &r->m_vao);
+  glEnableVertexArrayAttrib(r->m_vao, 0);
+  glVertexArrayAttribFormat(r->m_vao, 0, 4, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(r->m_vao, 0, 0);
+  glVertexArrayBindingDivisor(r->m_vao, 0, 1);
+  glCreateVertexArrays(1, &r->m_emptyVao);
+  return r;
+}
+
+FluidRenderer::~FluidRenderer() {
+  glDeleteVertexArrays(1, &m_vao);
+  glDeleteVertexArrays(1, &m_emptyVao);
+}
+
+Result<bool> FluidRenderer::resize(int inWidth, int inHeight) {
+  if (m_depth.matches(inWidth, inHeight)) return true;
+  auto depth = RenderTarget::create("fluid depth", {inWidth, inHeight, {GL_R32F}, GL_DEPTH_COMPONENT32F});
+  if (!depth) return depth.errors();
+  auto thick = RenderTarget::create("fluid thickness", {inWidth, inHeight, {GL_R16F}, GL_DEPTH_COMPONENT32F});
+  if (!thick) return thick.errors();
+  auto a = RenderTarget::create("fluid smoothing A", {inWidth, inHeight, {GL_R32F}, 0});
+  if (!a) return a.errors();
+  auto b = RenderTarget::create("fluid smoothing B", {inWidth, inHeight, {GL_R32F}, 0});
+  if (!b) return b.errors();
+  m_depth = std::move(depth.value());
+  m_thickness = std::move(thick.value());
+  m_pingA = std::move(a.value());
+  m_pingB = std::move(b.value());
+  return true;
+}
+
+void FluidRenderer::bindParticles(const FluidInput& inInput, GLuint inProgram, float inRadius) const {
+  glUseProgram(inProgram);
+  glProgramUniformMatrix4fv(inProgram, 0, 1, GL_FALSE, glm::value_ptr(inInput.view));
+  glProgramUniformMatrix4fv(inProgram, 1, 1, GL_FALSE, glm::value_ptr(inInput.proj));
+  glProgramUniform1f(inProgram, 2, inRadius);
+  glVertexArrayVertexBuffer(m_vao, 0, inInput.buffer, inInput.offset, 16);
+  glBindVertexArray(m_vao);
+}
+
+void FluidRenderer::depthPass(const FluidInput& inInput, const FluidLook& inLook, const RenderTarget& inScene) {
+  inScene.blitTo(m_depth, false, true);
+  m_depth.bind();
+  const float zero = 0.0f;
+  glClearNamedFramebufferfv(m_depth.fbo(), GL_COLOR, 0, &zero);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  if (inInput.count == 0) return;
+  bindParticles(inInput, m_depthProg.id(), inLook.depthRadius);
+  glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(inInput.count));
+}
+
+void FluidRenderer::thicknessPass(const FluidInput& inInput, const FluidLook& inLook, const RenderTarget& inScene) {
+  inScene.blitTo(m_thickness, false, true);
+  m_thickness.bind();
+  const float zero = 0.0f;
+  glClearNamedFramebufferfv(m_thickness.fbo(), GL_COLOR, 0, &zero);
+  if (inInput.count == 0) return;
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_FALSE);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_ONE, GL_ONE);
+  const GLuint prog = m_thicknessProg.id();
+  bindParticles(inInput, prog, inLook.splatRadius);
+  glProgramUniform1f(prog, 4, inLook.particleVolume);
+  glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(inInput.count));
+  glDisable(GL_BLEND);
+  glDepthMask(GL_TRUE);
+}
+
+void FluidRenderer::smoothPass(const FluidInput& inInput, const FluidLook& inLook) {
+  m_smoothed = m_depth.colour();
+  if (inLook.smoothIterations <= 0) return;
+  const GLuint prog = m_smoothProg.id();
+  glUseProgram(prog);
+  glDisable(GL_DEPTH_TEST);
+  glBindVertexArray(m_emptyVao);
+  glProgramUniform1f(prog, 1, inInput.proj[1][1] * 0.5f * float(m_depth.height()));
+  glProgramUniform1f(prog, 2, inLook.filterRadius);
+  glProgramUniform1f(prog, 3, inLook.depthFalloff);
+  glProgramUniform1i(prog, 4, inLook.maxFilterPixels);
+  GLuint src = m_depth.colour();
+  for (int it = 0; it < inLook.smoothIterations; ++it) {
+    for (int axis = 0; axis < 2; ++axis) {
+      const RenderTarget& dst = axis == 0 ? m_pingA : m_pingB;
+      dst.bind();
+      glProgramUniform2i(prog, 0, axis == 0 ? 1 : 0, axis == 0 ? 0 : 1);
+      glBindTextureUnit(0, src);
+      glDrawArrays(GL_TRIANGLES, 0, 3);
+      src = dst.colour();
+    }
+  }
+  m_smoothed = src;
+  glEnable(GL_DEPTH_TEST);
+}
+
+void FluidRenderer::compositePass(const FluidInput& inInput, const FluidLook& inLook, GLuint inSceneColour,
+                                  glm::vec3 inSunDir, glm::vec3 inSunColour, const RenderTarget& ioOut) {
+  ioOut.bind();
+  glDisable(GL_DEPTH_TEST);
+  const GLuint prog = m_compositeProg.id();
+  glUseProgram(prog);
+  const glm::mat4 invView = glm::inverse(inInput.view);
+  glProgramUniformMatrix4fv(prog, 0, 1, GL_FALSE, glm::value_ptr(invView));
+  glProgramUniform2f(prog, 1, inInput.proj[0][0], inInput.proj[1][1]);
+  glProgramUniform3fv(prog, 2, 1, glm::value_ptr(inLook.absorption));
+  glProgramUniform1f(prog, 3, inLook.ior);
+  glProgramUniform1f(prog, 4, inLook.refraction);
+  glProgramUniform1i(prog, 5, inLook.showNormals ? 1 : 0);
+  glProgramUniform1f(prog, 6, inLook.pathFactor);
+  glProgramUniform3fv(prog, 20, 1, glm::value_ptr(inSunDir));
+  glProgramUniform3fv(prog, 21, 1, glm::value_ptr(inSunColour));
+  glBindTextureUnit(0, inSceneColour);
+  glBindTextureUnit(1, m_smoothed);
+  glBindTextureUnit(2, m_thickness.colour());
+  glBindVertexArray(m_emptyVao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glEnable(GL_DEPTH_TEST);
+}
+
+void FluidRenderer::drawDepthOnly(const FluidInput& inInput, float inRadius) {
+  if (inInput.count == 0) return;
+  bindParticles(inInput, m_depthProg.id(), inRadius);
+  glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(inInput.count));
+}
+
+}  // namespace sph::gl

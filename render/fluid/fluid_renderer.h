@@ -1,0 +1,80 @@
+// FluidRenderer: screen-space fluid rendering of the particles (van der Laan, Green & Sainz 2009; Green
+// 2010): no surface mesh is ever built. Per frame, four passes over the pixels the fluid covers:
+//
+//   depth      particles as ray-cast spheres -> nearest eye-space depth     (R32F, depth-tested vs scene)
+//   thickness  additive paraboloid splats    -> thickness along the ray, m  (R16F, same depth test)
+//   smooth     separable bilateral filter on the depth, N iterations        (ping-pong R32F)
+//   composite  normals from the smoothed depth; Fresnel reflection, refraction of the scene behind and
+//              Beer-Lambert absorption by the thickness                     (HDR RGBA16F)
+//
+// The particles come straight from the MappedRing region the sphere view uses (16 bytes each).
+#pragma once
+
+#include <memory>
+
+#include <glm/glm.hpp>
+
+#include "core/result.h"
+#include "gl/program.h"
+#include "gl/render_target.h"
+
+namespace sph::gl {
+
+/// How the tea looks; sizes in metres.
+struct FluidLook {
+  float depthRadius = 0.002f;     ///< sphere radius in the depth pass
+  float splatRadius = 0.003f;     ///< footprint radius of a thickness splat
+  float particleVolume = 1.6e-8f; ///< m^3 per particle (spacing^3): the splats sum to real thickness
+  int smoothIterations = 3;       ///< bilateral x+y passes: the quality knob (0 shows the spheres)
+  float filterRadius = 0.005f;    ///< the filter's spatial radius
+  float depthFalloff = 0.004f;    ///< depth difference that a sample's weight drops to 1/e at
+  int maxFilterPixels = 24;       ///< cap on the filter's half-width in pixels
+  glm::vec3 absorption{13.9f, 26.1f, 41.2f};  ///< sigma_a per metre (lemon tea, Narasimhan et al. 2006)
+  float ior = 1.33f;
+  float refraction = 4.0f;        ///< screen-space offset (uv) per metre of thickness along the normal
+  float pathFactor = 2.0f;        ///< absorption path over view thickness (light in to the floor and out)
+  bool showNormals = false;       ///< composite outputs the view-space normal (tests, debugging)
+};
+
+/// The particles to draw and the camera.
+struct FluidInput {
+  GLuint buffer = 0;
+  GLintptr offset = 0;   ///< of the first 16-byte instance
+  uint32_t count = 0;
+  glm::mat4 view{1.0f}, proj{1.0f};
+};
+
+/// The four screen-space passes and their targets.
+class FluidRenderer {
+ public:
+  static Result<std::unique_ptr<FluidRenderer>> create();
+  ~FluidRenderer();
+  /// (Re)creates the targets for a frame of this size; a no-op when it already matches.
+  Result<bool> resize(int inWidth, int inHeight);
+
+  /// inScene: single-sample target holding the scene's depth (GL_DEPTH_COMPONENT32F), used for the test.
+  void depthPass(const FluidInput& inInput, const FluidLook& inLook, const RenderTarget& inScene);
+  void thicknessPass(const FluidInput& inInput, const FluidLook& inLook, const RenderTarget& inScene);
+  void smoothPass(const FluidInput& inInput, const FluidLook& inLook);
+  /// Shades the fluid over inSceneColour (HDR texture of the same size) into ioOut.
+  void compositePass(const FluidInput& inInput, const FluidLook& inLook, GLuint inSceneColour, glm::vec3 inSunDir,
+                     glm::vec3 inSunColour, const RenderTarget& ioOut);
+  /// Draws the particles' depth into the currently bound framebuffer (a shadow map) from the light.
+  void drawDepthOnly(const FluidInput& inInput, float inRadius);
+
+  const RenderTarget& rawDepth() const { return m_depth; }
+  const RenderTarget& thickness() const { return m_thickness; }
+  /// The smoothed depth (the raw depth when the look asks for 0 iterations).
+  GLuint smoothedDepth() const { return m_smoothed; }
+
+ private:
+  FluidRenderer() = default;
+  void bindParticles(const FluidInput& inInput, GLuint inProgram, float inRadius) const;
+
+  Program m_depthProg, m_thicknessProg, m_smoothProg, m_compositeProg;
+  GLuint m_vao = 0, m_emptyVao = 0;
+  RenderTarget m_depth, m_thickness, m_pingA, m_pingB;
+  GLuint m_smoothed = 0;
+};
+
+}  // namespace sph::gl

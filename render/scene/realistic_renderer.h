@@ -1,0 +1,87 @@
+// RealisticRenderer: the product look of a frame, as one sequence of passes over HDR targets:
+//
+//   shadow     the sun's depth map of the meshes and the tea                 (ShadowMap size², ortho)
+//   scene      porcelain, table and glass, lit and shadowed, multisampled    (RGBA16F, MSAA, resolved)
+//   fluid      screen-space tea: depth, thickness, smoothing, composite      (FluidRenderer)
+//   tonemap    supersampling resolve, exposure, ACES, gamma                  (into the caller's framebuffer)
+//
+// Everything renders at the output size times the preset's supersampling factor. The sphere view stays
+// in SceneRenderer as the debugging look.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <glm/glm.hpp>
+
+#include "core/result.h"
+#include "fluid/fluid_renderer.h"
+#include "gl/program.h"
+#include "gl/render_target.h"
+#include "mesh/mesh_renderer.h"
+
+namespace sph::gl {
+
+/// A quality preset: what the realistic look spends per frame.
+struct Quality {
+  std::string name = "realtime";
+  int supersample = 1;       ///< render at this multiple of the output size per axis, box-filtered down
+  int msaa = 4;              ///< samples of the scene pass (meshes); 0 or 1: off
+  int smoothIterations = 3;  ///< bilateral filter iterations on the fluid's depth
+  int shadowSize = 1024;     ///< shadow map texels per side
+};
+
+/// "realtime" (the viewer) or "offline" (frames and video); other names are an error naming both.
+Result<Quality> qualityPreset(const std::string& inName);
+
+/// CPU-side duration of each pass of the last frame (glFinish between passes), when profiling is on.
+struct PassTimes {
+  double shadow = 0, scene = 0, fluidDepth = 0, thickness = 0, smooth = 0, composite = 0, tonemap = 0;
+};
+
+/// The camera and the particles of one frame.
+struct RealisticFrame {
+  glm::mat4 view{1.0f}, proj{1.0f};
+  glm::vec3 eye{0.0f};
+  GLuint buffer = 0;          ///< ring buffer holding the particles (16 bytes each)
+  GLintptr offset = 0;
+  uint32_t count = 0;
+  float spacing = 0.0025f;    ///< the fluid's particle spacing (sizes the spheres, splats and filter)
+  glm::vec3 lo{-1.0f}, hi{1.0f};  ///< the scene's bounds (the shadow map covers them)
+};
+
+/// Renders RealisticFrames.
+class RealisticRenderer {
+ public:
+  static Result<std::unique_ptr<RealisticRenderer>> create();
+  ~RealisticRenderer();
+  /// Renders into inTargetFbo (0 = window) of the given size, with inMeshes' lit materials.
+  Result<bool> render(const RealisticFrame& inFrame, const MeshRenderer& inMeshes, const Quality& inQuality,
+                      GLuint inTargetFbo, int inWidth, int inHeight);
+  /// The tea's look, derived from the spacing each frame except what the caller overrides here.
+  FluidLook& look() { return m_look; }
+  /// When on, render() waits for each pass and records its time in times().
+  void setProfiling(bool inOn) { m_profile = inOn; }
+  const PassTimes& times() const { return m_times; }
+  /// The composite's HDR output (supersampled size), for tests.
+  const RenderTarget& hdr() const { return m_hdr; }
+  FluidRenderer& fluid() { return *m_fluid; }
+  glm::vec3 sunDir() const { return m_sunDir; }
+
+ private:
+  RealisticRenderer() = default;
+  Result<bool> resize(int inWidth, int inHeight, const Quality& inQuality);
+
+  std::unique_ptr<FluidRenderer> m_fluid;
+  Program m_tonemap, m_background;
+  GLuint m_emptyVao = 0;
+  RenderTarget m_shadow, m_sceneMsaa, m_scene, m_hdr;
+  int m_msaa = -1;
+  FluidLook m_look;
+  bool m_profile = false;
+  PassTimes m_times;
+  glm::vec3 m_sunDir = glm::normalize(glm::vec3(-0.35f, -0.55f, 0.76f));
+  glm::vec3 m_sunColour{2.6f, 2.45f, 2.25f};
+};
+
+}  // namespace sph::gl

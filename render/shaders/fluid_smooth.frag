@@ -1,0 +1,36 @@
+#version 450 core
+// Screen-space fluid, pass 3: one separable half of a bilateral filter on the eye-space depth (Green 2010;
+// van der Laan et al. 2009 smooth by curvature flow instead). The spatial Gaussian spans a fixed world
+// radius projected to pixels at the pixel's depth; the range weight drops samples further than uFalloff
+// in depth, so silhouettes and the stream's edge against fluid behind stay sharp. Pixels without fluid
+// stay 0 and are never sampled. Run along x then y, uIterations times: the quality knob.
+in vec2 vUv;
+layout(binding = 0) uniform sampler2D uDepth;
+layout(location = 0) uniform ivec2 uStep;        // (1,0) or (0,1)
+layout(location = 1) uniform float uProjScale;   // proj[1][1] * height / 2: pixels per metre at depth 1 m
+layout(location = 2) uniform float uWorldRadius; // metres
+layout(location = 3) uniform float uFalloff;     // metres of depth difference at which a sample's weight is e^-1
+layout(location = 4) uniform int uMaxPixels;
+layout(location = 0) out float outDepth;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  float z = texelFetch(uDepth, p, 0).r;
+  if (z <= 0.0) {
+    outDepth = 0.0;
+    return;
+  }
+  int r = int(clamp(uWorldRadius * uProjScale / z, 1.0, float(uMaxPixels)));
+  float sigma = max(0.5 * float(r), 0.5);
+  float sum = 0.0, wsum = 0.0;
+  ivec2 size = textureSize(uDepth, 0);
+  for (int k = -r; k <= r; ++k) {
+    ivec2 q = clamp(p + uStep * k, ivec2(0), size - 1);
+    float zk = texelFetch(uDepth, q, 0).r;
+    if (zk <= 0.0) continue;
+    float dz = (zk - z) / uFalloff;
+    float w = exp(-float(k * k) / (2.0 * sigma * sigma)) * exp(-dz * dz);
+    sum += zk * w;
+    wsum += w;
+  }
+  outDepth = sum / wsum;
+}
