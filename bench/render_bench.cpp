@@ -4,6 +4,8 @@
 //     vector then glNamedBufferSubData. Each iteration also draws one instance so the data is consumed.
 //   BM_Frame: one whole 1280x720 frame (clear, spheres, walls, readback excluded) at N = 10k, 100k, 1M
 //     for impostors and for icospheres (subdivision level 1, 80 triangles each).
+//   BM_TeaFrame: the realistic look's whole 1280x720 frame at N = 10k and 100k, realtime and offline
+//     presets, with each pass's time (glFinish between passes) as counters in milliseconds.
 #include <benchmark/benchmark.h>
 #include <malloc.h>
 
@@ -112,6 +114,38 @@ void BM_Frame(benchmark::State& ioState) {
   ioState.SetLabel(impostor ? "impostor" : "icosphere L1");
 }
 
+void BM_TeaFrame(benchmark::State& ioState) {
+  Bed bed(uint32_t(ioState.range(0)), 1);
+  if (!bed.ok) return ioState.SkipWithError("no EGL context");
+  ViewOptions view;
+  view.look = Look::Tea;
+  view.quality = qualityPreset(ioState.range(1) == 0 ? "realtime" : "offline").value();
+  const OrbitCamera cam = bed.renderer->defaultCamera();
+  const float radius = 0.5f * bed.world->scene().fluid.spacing;
+  bed.renderer->render(*bed.ctx, cam, bed.world->particles(), radius, view, "");  // creates the targets
+  bed.renderer->realistic()->setProfiling(true);
+  PassTimes sum;
+  int frames = 0;
+  for (auto _ : ioState) {
+    bed.renderer->render(*bed.ctx, cam, bed.world->particles(), radius, view, "");
+    glFinish();
+    const PassTimes& t = bed.renderer->realistic()->times();
+    sum.shadow += t.shadow, sum.scene += t.scene, sum.fluidDepth += t.fluidDepth, sum.thickness += t.thickness;
+    sum.smooth += t.smooth, sum.composite += t.composite, sum.tonemap += t.tonemap;
+    ++frames;
+  }
+  const double n = std::max(frames, 1);
+  ioState.counters["shadow_ms"] = sum.shadow / n;
+  ioState.counters["scene_ms"] = sum.scene / n;
+  ioState.counters["depth_ms"] = sum.fluidDepth / n;
+  ioState.counters["thickness_ms"] = sum.thickness / n;
+  ioState.counters["smooth_ms"] = sum.smooth / n;
+  ioState.counters["composite_ms"] = sum.composite / n;
+  ioState.counters["tonemap_ms"] = sum.tonemap / n;
+  ioState.counters["particles"] = bed.world->particles().size();
+  ioState.SetLabel(view.quality.name);
+}
+
 void minStat(benchmark::internal::Benchmark* ioB) {
   ioB->Unit(benchmark::kMillisecond)->UseRealTime();
   ioB->ComputeStatistics("min", [](const std::vector<double>& inV) { return *std::min_element(inV.begin(), inV.end()); });
@@ -119,6 +153,7 @@ void minStat(benchmark::internal::Benchmark* ioB) {
 
 BENCHMARK(BM_UploadRing)->Arg(100000)->Arg(1000000)->ArgName("N")->Apply(minStat);
 BENCHMARK(BM_UploadBufferSubData)->Arg(100000)->Arg(1000000)->ArgName("N")->Apply(minStat);
+BENCHMARK(BM_TeaFrame)->ArgsProduct({{10000, 100000}, {0, 1}})->ArgNames({"N", "offline"})->Apply(minStat);
 BENCHMARK(BM_Frame)->ArgsProduct({{10000, 100000, 1000000}, {0, 1}})->ArgNames({"N", "icosphere"})->Apply(minStat);
 
 }  // namespace

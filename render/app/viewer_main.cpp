@@ -4,8 +4,8 @@
 // slow frame never stalls the solver and a slow step never stalls drawing.
 //
 //   mouse: left drag orbit, right drag (or shift + left) pan, wheel zoom
-//   keys:  space pause/run, N single frame, R reset, M impostors/icospheres, C colour by speed/density/
-//          pressure, S screenshot (out/screenshots/), Esc quit
+//   keys:  space pause/run, N single frame, R reset, T tea/spheres, Q realtime/offline quality,
+//          M impostors/icospheres, C colour by speed/density/pressure, S screenshot (out/screenshots/), Esc quit
 #include <malloc.h>
 
 #include <atomic>
@@ -35,7 +35,9 @@ struct Shared {
   sph::gl::ColourBy colour = sph::gl::ColourBy::Speed;
   // A region the GL thread handed over (index >= 0) and the one the simulation filled.
   sph::gl::MappedRing::Region offered, filled;
+  sph::gl::MappedRing::Region returned;  // an offer too small for the particles now: the GL thread releases it
   uint32_t filledCount = 0;
+  uint32_t liveCount = 0;  // the simulation's particle count now (emitters grow it): sizes the next offer
   glm::vec2 filledRange{0, 1};
   double simTime = 0, stepMs = 0, simPerWall = 0;
   std::vector<sph::Primitive> poses;  // the colliders as the simulation last left them (moving bodies)
@@ -66,11 +68,15 @@ void simulate(const sph::SceneDesc& inScene, int inThreads, Shared& ioShared) {
     }
     std::lock_guard lock(ioShared.mutex);
     ioShared.poses = world->primitives();
+    ioShared.liveCount = world->particles().size();
     if (ioShared.offered.index >= 0 && ioShared.offered.bytes.size() >= world->particles().size() * 16) {
       ioShared.filledRange = sph::gl::SphereRenderer::writeInstances(world->pool(), world->particles(), ioShared.colour,
                                                                     ioShared.offered.bytes);
       ioShared.filled = ioShared.offered;
       ioShared.filledCount = world->particles().size();
+      ioShared.offered = {};
+    } else if (ioShared.offered.index >= 0) {
+      ioShared.returned = ioShared.offered;
       ioShared.offered = {};
     }
     const sph::StageTimes& t = world->stageTimes();
@@ -94,9 +100,11 @@ struct Input {
 int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
-    std::fputs("usage: teapour_view <scene.json> [--threads N] [--debug] [--quit-after SECONDS [--screenshot PNG]]\n"
+    std::fputs("usage: teapour_view <scene.json> [--threads N] [--look tea|spheres] [--quality realtime|offline]\n"
+               "                   [--debug] [--quit-after SECONDS [--screenshot PNG]]\n"
                "mouse: left drag orbit, right drag or shift+left pan, wheel zoom\n"
-               "keys: space pause, N single frame, R reset, M sphere mode, C colouring, S screenshot, Esc quit\n",
+               "keys: space pause, N single frame, R reset, T tea/spheres, Q quality, M sphere mode, C colouring,\n"
+               "      S screenshot, Esc quit\n",
                argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
   }
@@ -104,8 +112,24 @@ int main(int argc, char** argv) {
   bool debug = false;
   double quitAfter = -1;
   std::string finalShot;
+  sph::gl::Look look = sph::gl::Look::Tea;
+  sph::gl::Quality quality = sph::gl::qualityPreset("realtime").value();
   for (int a = 2; a < argc; ++a) {
-    if (!std::strcmp(argv[a], "--threads") && a + 1 < argc) {
+    if (!std::strcmp(argv[a], "--look") && a + 1 < argc) {
+      const std::string v = argv[++a];
+      if (v != "tea" && v != "spheres") {
+        std::fprintf(stderr, "teapour_view: --look needs tea or spheres, found '%s'\n", v.c_str());
+        return 2;
+      }
+      look = v == "tea" ? sph::gl::Look::Tea : sph::gl::Look::Spheres;
+    } else if (!std::strcmp(argv[a], "--quality") && a + 1 < argc) {
+      auto q = sph::gl::qualityPreset(argv[++a]);
+      if (!q) {
+        std::fprintf(stderr, "teapour_view: --quality: %s\n", q.message().c_str());
+        return 2;
+      }
+      quality = q.value();
+    } else if (!std::strcmp(argv[a], "--threads") && a + 1 < argc) {
       threads = std::atoi(argv[++a]);
     } else if (!std::strcmp(argv[a], "--debug")) {
       debug = true;
@@ -115,7 +139,8 @@ int main(int argc, char** argv) {
       finalShot = argv[++a];
     } else {
       std::fprintf(stderr,
-                   "teapour_view: unknown option '%s' (valid: --threads N, --debug, --quit-after S, --screenshot PNG)\n",
+                   "teapour_view: unknown option '%s' (valid: --threads N, --look tea|spheres, --quality realtime|offline,\n"
+                   "  --debug, --quit-after S, --screenshot PNG)\n",
                    argv[a]);
       return 2;
     }
@@ -146,6 +171,8 @@ int main(int argc, char** argv) {
   Shared shared;
   sph::gl::OrbitCamera camera = renderer.value()->defaultCamera();
   sph::gl::ViewOptions view;
+  view.look = look;
+  view.quality = quality;
   Input input{&camera, &shared, &view};
   GLFWwindow* win = ctx.value()->window();
   glfwSetWindowUserPointer(win, &input);
@@ -160,6 +187,12 @@ int main(int argc, char** argv) {
       case GLFW_KEY_SPACE: in.shared->paused = !in.shared->paused; break;
       case GLFW_KEY_N: in.shared->paused = true, in.shared->stepOnce = true; break;
       case GLFW_KEY_R: in.shared->reset = true; break;
+      case GLFW_KEY_T:
+        in.view->look = in.view->look == sph::gl::Look::Tea ? sph::gl::Look::Spheres : sph::gl::Look::Tea;
+        break;
+      case GLFW_KEY_Q:
+        in.view->quality = sph::gl::qualityPreset(in.view->quality.name == "realtime" ? "offline" : "realtime").value();
+        break;
       case GLFW_KEY_M:
         in.view->mode = in.view->mode == sph::gl::SphereMode::Impostor ? sph::gl::SphereMode::Icosphere
                                                                         : sph::gl::SphereMode::Impostor;
@@ -206,13 +239,27 @@ int main(int argc, char** argv) {
       }
     }
     bool offer = false;
+    uint32_t want = count;
     {
       std::lock_guard lock(shared.mutex);
       offer = shared.offered.index < 0;
+      // A quarter extra, so an emitting scene's next frames still fit.
+      want = std::max(count, shared.liveCount + shared.liveCount / 4);
+      if (shared.returned.index >= 0) {
+        renderer.value()->spheres().ring().release(shared.returned);
+        shared.returned = {};
+      }
     }
     if (offer) {
       // Acquire waits for the region's fence: the GPU is done with it before the simulation may write it.
-      sph::gl::MappedRing::Region r = renderer.value()->spheres().acquire(count);
+      // A scene that emits outgrows the ring; the grown ring replaces the old one (and what was on screen).
+      const std::size_t generation = renderer.value()->spheres().ringGeneration();
+      sph::gl::MappedRing::Region r = renderer.value()->spheres().acquire(want);
+      if (renderer.value()->spheres().ringGeneration() != generation) {
+        drawn = {}, drawnCount = 0;
+        std::lock_guard lock(shared.mutex);
+        shared.filled = {};
+      }
       if (r.index == drawn.index && drawn.index >= 0) {
         // Never hand out the region on screen; skip it (it comes round again next frame).
         renderer.value()->spheres().ring().release(r);
@@ -228,8 +275,9 @@ int main(int argc, char** argv) {
       if (!shared.poses.empty()) renderer.value()->updatePoses(shared.poses);
       std::snprintf(text, sizeof text,
                     "%.0f fps   sim %.2f ms/step   %u particles   sim/wall %.2f   t = %.2f s%s\n"
-                    "[space] pause [N] step [R] reset [M] %s [C] colour: %s [S] screenshot",
+                    "[space] pause [N] step [R] reset [T] %s [Q] %s [M] %s [C] colour: %s [S] screenshot",
                     fps, shared.stepMs, drawnCount, shared.simPerWall, shared.simTime, shared.paused ? "  PAUSED" : "",
+                    view.look == sph::gl::Look::Tea ? "tea" : "spheres", view.quality.name.c_str(),
                     view.mode == sph::gl::SphereMode::Impostor ? "impostors" : "icospheres",
                     view.colour == sph::gl::ColourBy::Speed ? "speed" : view.colour == sph::gl::ColourBy::Density ? "density" : "pressure");
     }

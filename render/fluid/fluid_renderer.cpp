@@ -140,6 +140,8 @@ void FluidRenderer::compositePass(const FluidInput& inInput, const FluidLook& in
   glProgramUniform1f(prog, 4, inLook.refraction);
   glProgramUniform1i(prog, 5, inLook.showNormals ? 1 : 0);
   glProgramUniform1f(prog, 6, inLook.pathFactor);
+  glProgramUniform3fv(prog, 7, 1, glm::value_ptr(inLook.scatterColour));
+  glProgramUniform1f(prog, 8, inLook.scattering);
   glProgramUniform3fv(prog, 20, 1, glm::value_ptr(inSunDir));
   glProgramUniform3fv(prog, 21, 1, glm::value_ptr(inSunColour));
   glBindTextureUnit(0, inSceneColour);

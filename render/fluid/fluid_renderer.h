@@ -31,7 +31,9 @@ struct FluidLook {
   int maxFilterPixels = 24;       ///< cap on the filter's half-width in pixels
   glm::vec3 absorption{13.9f, 26.1f, 41.2f};  ///< sigma_a per metre (lemon tea, Narasimhan et al. 2006)
   float ior = 1.33f;
-  float refraction = 4.0f;        ///< screen-space offset (uv) per metre of thickness along the normal
+  float refraction = 10.0f;       ///< screen-space offset (uv) per metre of thickness along the normal
+  glm::vec3 scatterColour{0.40f, 0.16f, 0.04f};  ///< body colour of the tea's scattering
+  float scattering = 25.0f;       ///< per metre: about 12 % body colour through a 5 mm stream
   float pathFactor = 2.0f;        ///< absorption path over view thickness (light in to the floor and out)
   bool showNormals = false;       ///< composite outputs the view-space normal (tests, debugging)
 };

@@ -13,7 +13,9 @@ layout(location = 2) uniform vec3 uAbsorption;    // sigma_a per metre, linear R
 layout(location = 3) uniform float uIor;
 layout(location = 4) uniform float uRefraction;   // screen offset per metre of thickness
 layout(location = 5) uniform int uShowNormals;
-layout(location = 6) uniform float uPathFactor;    // debugging and tests: output the view-space normal
+layout(location = 6) uniform float uPathFactor;
+layout(location = 7) uniform vec3 uScatterColour;  // single-scattering albedo of the tea's suspended matter
+layout(location = 8) uniform float uScattering;    // extinction by scattering, per metre    // debugging and tests: output the view-space normal
 layout(location = 0) out vec4 outColour;
 
 
@@ -66,8 +68,12 @@ void main() {
   // The light that lit what lies behind (the cup's floor) came down through the tea as well: absorption
   // over the path in and out, uPathFactor times the thickness along the view ray.
   vec3 transmitted = behind * exp(-uAbsorption * thickness * uPathFactor);
+  // Brewed tea is not perfectly clear: light scattered out of the ambient field gives it a body colour
+  // that grows with thickness (single scattering, no multiple bounces). It keeps the thin stream amber.
+  vec3 ambientLight = ambient(n) + uSunColour * 0.25;
+  transmitted += uScatterColour * ambientLight * (1.0 - exp(-uScattering * thickness));
   vec3 h = normalize(uSunDir + v);
-  vec3 spec = uSunColour * pow(max(dot(n, h), 0.0), 1200.0) * 40.0 * F;
+  vec3 spec = uSunColour * pow(max(dot(n, h), 0.0), 400.0) * 20.0 * F;
   vec3 reflected = environment(reflect(-v, n));
   outColour = vec4(mix(transmitted, reflected, F) + spec, 1.0);
 }

@@ -21,9 +21,11 @@ void main() {
   }
   int r = int(clamp(uWorldRadius * uProjScale / z, 1.0, float(uMaxPixels)));
   float sigma = max(0.5 * float(r), 0.5);
+  // At most ~17 taps: a wide Gaussian is sampled every few pixels (its weights barely change between).
+  int stride = max(1, r / 8);
   float sum = 0.0, wsum = 0.0;
   ivec2 size = textureSize(uDepth, 0);
-  for (int k = -r; k <= r; ++k) {
+  for (int k = -r; k <= r; k += stride) {
     ivec2 q = clamp(p + uStep * k, ivec2(0), size - 1);
     float zk = texelFetch(uDepth, q, 0).r;
     if (zk <= 0.0) continue;

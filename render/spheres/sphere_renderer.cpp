@@ -64,6 +64,7 @@ MappedRing::Region SphereRenderer::acquire(uint32_t inCount) {
     // Grow by half again so a slowly emitting scene does not reallocate every frame.
     glFinish();
     m_ring = std::make_unique<MappedRing>(need + need / 2);
+    ++m_ringGeneration;
   }
   return m_ring->acquire();
 }

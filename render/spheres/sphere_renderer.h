@@ -49,6 +49,8 @@ class SphereRenderer {
   /// Draws inCount instances from the region, then fences it.
   void draw(const SphereFrame& inFrame, const MappedRing::Region& inRegion, uint32_t inCount);
   MappedRing& ring() { return *m_ring; }
+  /// Counts ring (re)creations: regions acquired before a change are gone.
+  std::size_t ringGeneration() const { return m_ringGeneration; }
 
  private:
   SphereRenderer() = default;
@@ -56,6 +58,7 @@ class SphereRenderer {
   GLuint m_vaoImpostor = 0, m_vaoMesh = 0, m_icoVbo = 0, m_icoEbo = 0;
   GLsizei m_icoIndices = 0;
   std::unique_ptr<MappedRing> m_ring;
+  std::size_t m_ringGeneration = 0;
 };
 
 }  // namespace sph::gl
