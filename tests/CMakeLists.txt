@@ -61,6 +61,11 @@ if(SPH_BUILD_RENDER)
   add_test(NAME gl.viewer_window COMMAND teapour_view ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_tank.json
            --quit-after 2 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/viewer.png)
   set_tests_properties(gl.viewer_window PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "viewer.png")
+  add_test(NAME gl.render_spheres_frames COMMAND teapour_render ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_tank.json
+           --look spheres --duration 0.1 --fps 10 --width 160 --height 120 --no-mp4 --out ${CMAKE_CURRENT_BINARY_DIR}/gl_sphere_frames)
+  set_tests_properties(gl.render_spheres_frames PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "GL errors: 0")
+  add_test(NAME gl.render_bad_quality COMMAND teapour_render ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --quality ultra)
+  set_tests_properties(gl.render_bad_quality PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "--quality needs offline or realtime")
   add_test(NAME gl.render_bad_option COMMAND teapour_render ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --width 3)
   set_tests_properties(gl.render_bad_option PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "--width needs an integer from 16 to 8192")
 endif()

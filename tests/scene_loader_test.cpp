@@ -47,6 +47,17 @@ TEST(SceneLoader, MinimalSceneGetsDefaults) {
   EXPECT_TRUE(scene.value().effects.empty());
 }
 
+TEST(SceneLoader, CameraIsReadWhereGivenAndUnsetOtherwise) {
+  auto pour = loadScene(kScenes + "/pour.json");
+  ASSERT_TRUE(pour.ok()) << pour.message();
+  EXPECT_TRUE(pour.value().camera.set);
+  EXPECT_GT(pour.value().camera.distance, 0.1f);
+  EXPECT_GT(pour.value().camera.pitchDegrees, 0.0f);
+  auto minimal = loadScene(kData + "/good_minimal.json");
+  ASSERT_TRUE(minimal.ok());
+  EXPECT_FALSE(minimal.value().camera.set);
+}
+
 TEST(SceneLoader, EveryBadFixtureFailsWithItsMessages) {
   std::ifstream list(kData + "/bad_scenes.txt");
   ASSERT_TRUE(list) << "missing bad_scenes.txt";

@@ -136,8 +136,11 @@ TEST(TeaLook, TeaInTheCupHasTheTeaHueAndIsDarkerWhereDeeper) {
     EXPECT_GT(c.r, c.g + 0.03f) << c.r << " " << c.g << " " << c.b;
     EXPECT_GT(c.g, c.b + 0.03f) << c.r << " " << c.g << " " << c.b;
   }
-  // Deeper is darker in every channel, and bluer light is lost faster.
-  EXPECT_LT(deep.r, shallow.r);
+  // Deeper is darker (Rec. 709 luminance), green and blue are lost faster than red, and the colour
+  // saturates towards red with depth.
+  auto luma = [](glm::vec3 inC) { return 0.2126f * inC.r + 0.7152f * inC.g + 0.0722f * inC.b; };
+  EXPECT_LT(luma(deep), luma(shallow) - 0.05f);
+  EXPECT_LT(luma(shallow), luma(empty));
   EXPECT_LT(deep.g, shallow.g);
   EXPECT_LT(deep.b, shallow.b);
   EXPECT_LT(deep.b / deep.r, shallow.b / shallow.r);

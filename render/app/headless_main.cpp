@@ -3,7 +3,7 @@
 //
 //   teapour_render <scene.json> [--out DIR] [--width W] [--height H] [--fps F] [--duration S]
 //                  [--look tea|spheres] [--quality offline|realtime] [--mode impostor|icosphere]
-//                  [--colour speed|density|pressure] [--threads N] [--no-mp4] [--mesh FILE.stl ...]
+//                  [--colour speed|density|pressure] [--threads N] [--no-mp4] [--no-text] [--mesh FILE.stl ...]
 #include <malloc.h>
 
 #include <chrono>
@@ -23,11 +23,13 @@ namespace {
 constexpr const char* kUsage =
     "usage: teapour_render <scene.json> [--out DIR] [--width W] [--height H] [--fps F] [--duration S]\n"
     "                      [--look tea|spheres] [--quality offline|realtime] [--mode impostor|icosphere]\n"
-    "                      [--colour speed|density|pressure] [--threads N] [--no-mp4] [--mesh FILE.stl ...]\n"
+    "                      [--colour speed|density|pressure] [--threads N] [--no-mp4] [--no-text]\n"
+    "                      [--mesh FILE.stl ...]\n"
     "Renders the scene headless (EGL) to DIR/frame_NNNNN.png (default out/<name>_frames) and DIR/<name>.mp4\n"
     "when ffmpeg is on the PATH. Defaults: 1280x720, the scene's frame rate, the realistic tea look at the\n"
     "offline preset (2x2 supersampling, 6 filter iterations, 2048 shadow map). --look spheres is the\n"
-    "debugging view: impostors (or icospheres) coloured by speed, density or pressure.\n"
+    "debugging view: impostors (or icospheres) coloured by speed, density or pressure. --no-text leaves\n"
+    "out the time and particle count in the corner.\n"
     "--mesh draws an STL model (binary or ASCII) in the scene, with smooth normals where vertices weld.\n";
 
 int fail(const std::string& inMsg) {
@@ -53,7 +55,7 @@ int main(int argc, char** argv) {
   std::string outDir;
   int width = 1280, height = 720, threads = 0;
   double fps = -1, duration = -1;
-  bool mp4 = true;
+  bool mp4 = true, overlay = true;
   std::vector<std::string> meshes;
   sph::gl::ViewOptions view;
   view.look = sph::gl::Look::Tea;
@@ -98,6 +100,8 @@ int main(int argc, char** argv) {
       else if (v && !std::strcmp(v, "pressure")) view.colour = sph::gl::ColourBy::Pressure;
       else return need("speed, density or pressure");
       ++a;
+    } else if (arg == "--no-text") {
+      overlay = false;
     } else if (arg == "--no-mp4") {
       mp4 = false;
     } else if (arg == "--mesh") {
@@ -148,7 +152,8 @@ int main(int argc, char** argv) {
     const auto r0 = std::chrono::steady_clock::now();
     char text[128];
     std::snprintf(text, sizeof text, "t = %.2f s   %u particles", world.value()->time(), world.value()->particles().size());
-    renderer.value()->render(*ctx.value(), camera, world.value()->particles(), 0.5f * s.fluid.spacing, view, text);
+    renderer.value()->render(*ctx.value(), camera, world.value()->particles(), 0.5f * s.fluid.spacing, view,
+                             overlay ? text : "");
     const sph::gl::Image img = sph::gl::readFramebuffer(ctx.value()->framebuffer(), width, height);
     renderMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - r0).count();
     if (auto ok = capture.write(img, f); !ok) return fail(ok.message());

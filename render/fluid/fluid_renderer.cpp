@@ -152,10 +152,4 @@ void FluidRenderer::compositePass(const FluidInput& inInput, const FluidLook& in
   glEnable(GL_DEPTH_TEST);
 }
 
-void FluidRenderer::drawDepthOnly(const FluidInput& inInput, float inRadius) {
-  if (inInput.count == 0) return;
-  bindParticles(inInput, m_depthProg.id(), inRadius);
-  glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(inInput.count));
-}
-
 }  // namespace sph::gl

@@ -61,8 +61,6 @@ class FluidRenderer {
   /// Shades the fluid over inSceneColour (HDR texture of the same size) into ioOut.
   void compositePass(const FluidInput& inInput, const FluidLook& inLook, GLuint inSceneColour, glm::vec3 inSunDir,
                      glm::vec3 inSunColour, const RenderTarget& ioOut);
-  /// Draws the particles' depth into the currently bound framebuffer (a shadow map) from the light.
-  void drawDepthOnly(const FluidInput& inInput, float inRadius);
 
   const RenderTarget& rawDepth() const { return m_depth; }
   const RenderTarget& thickness() const { return m_thickness; }

@@ -94,7 +94,9 @@ Result<bool> RealisticRenderer::render(const RealisticFrame& inFrame, const Mesh
   look.maxFilterPixels = 16 * inQuality.supersample;
   FluidInput fluid{inFrame.buffer, inFrame.offset, inFrame.count, inFrame.view, inFrame.proj};
 
-  // Shadow: an orthographic sun view around the scene's bounding sphere.
+  // Shadow: an orthographic sun view around the scene's bounding sphere. Only the porcelain casts: tea is
+  // translucent (a 5 mm stream passes ~90 % of the light), and an opaque depth map of its spheres drew a
+  // hard, jagged shadow of the stream on the cup's wall.
   const glm::vec3 centre = 0.5f * (inFrame.lo + inFrame.hi);
   const float radius = std::max(0.5f * glm::length(inFrame.hi - inFrame.lo), 1e-3f);
   const glm::mat4 lightView = glm::lookAt(centre + m_sunDir * (2.0f * radius), centre,
@@ -108,7 +110,6 @@ Result<bool> RealisticRenderer::render(const RealisticFrame& inFrame, const Mesh
   glDepthMask(GL_TRUE);
   glDisable(GL_CULL_FACE);
   inMeshes.drawShadow(lightVP);
-  m_fluid->drawDepthOnly({inFrame.buffer, inFrame.offset, inFrame.count, lightView, lightProj}, look.depthRadius);
   lap(m_times.shadow);
 
   // Scene: the lit meshes, multisampled, then resolved to single-sample colour and depth.

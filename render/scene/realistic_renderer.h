@@ -1,6 +1,6 @@
 // RealisticRenderer: the product look of a frame, as one sequence of passes over HDR targets:
 //
-//   shadow     the sun's depth map of the meshes and the tea                 (ShadowMap size², ortho)
+//   shadow     the sun's depth map of the meshes (tea is translucent)        (shadow size², ortho)
 //   scene      porcelain, table and glass, lit and shadowed, multisampled    (RGBA16F, MSAA, resolved)
 //   fluid      screen-space tea: depth, thickness, smoothing, composite      (FluidRenderer)
 //   tonemap    supersampling resolve, exposure, ACES, gamma                  (into the caller's framebuffer)

@@ -49,7 +49,8 @@ void main() {
     bool useU = zu > 0.0 && (zd <= 0.0 || abs(u.z) < abs(d.z));
     dy = useU ? u : (zd > 0.0 ? d : vec3(0.0, texel.y, 0.0));
   }
-  vec3 nView = normalize(cross(dx, dy));
+  vec3 nc = cross(dx, dy);
+  vec3 nView = dot(nc, nc) > 0.0 ? normalize(nc) : vec3(0.0, 0.0, 1.0);
   if (nView.z < 0.0) nView = -nView;
   if (uShowNormals != 0) {
     outColour = vec4(nView, 1.0);

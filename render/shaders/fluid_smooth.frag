@@ -1,8 +1,9 @@
 #version 450 core
 // Screen-space fluid, pass 3: one separable half of a bilateral filter on the eye-space depth (Green 2010;
 // van der Laan et al. 2009 smooth by curvature flow instead). The spatial Gaussian spans a fixed world
-// radius projected to pixels at the pixel's depth; the range weight drops samples further than uFalloff
-// in depth, so silhouettes and the stream's edge against fluid behind stay sharp. Pixels without fluid
+// radius projected to pixels at the pixel's depth; samples further than uFalloff in depth are clamped to
+// that range and those in another layer dropped, so silhouettes and the stream's edge against fluid
+// behind stay sharp. Pixels without fluid
 // stay 0 and are never sampled. Run along x then y, uIterations times: the quality knob.
 in vec2 vUv;
 layout(binding = 0) uniform sampler2D uDepth;
@@ -22,16 +23,22 @@ void main() {
   int r = int(clamp(uWorldRadius * uProjScale / z, 1.0, float(uMaxPixels)));
   float sigma = max(0.5 * float(r), 0.5);
   // At most ~17 taps: a wide Gaussian is sampled every few pixels (its weights barely change between).
-  int stride = max(1, r / 8);
+  // The taps are multiples of the stride, so the centre (always fluid) is one: the weights never sum to 0.
+  int stride = max(1, r / 12);
+  int reach = (r / stride) * stride;
   float sum = 0.0, wsum = 0.0;
   ivec2 size = textureSize(uDepth, 0);
-  for (int k = -r; k <= r; k += stride) {
+  for (int k = -reach; k <= reach; k += stride) {
     ivec2 q = clamp(p + uStep * k, ivec2(0), size - 1);
     float zk = texelFetch(uDepth, q, 0).r;
     if (zk <= 0.0) continue;
-    float dz = (zk - z) / uFalloff;
-    float w = exp(-float(k * k) / (2.0 * sigma * sigma)) * exp(-dz * dz);
-    sum += zk * w;
+    // Narrow range (Truong & Yuksel 2018): fluid further than uFalloff in depth is clamped to the range
+    // instead of dropped, so every pixel keeps its whole footprint (dropping leaves comb-like streaks
+    // where the depth changes fast along one axis); fluid beyond 3x the range (another layer) is dropped.
+    float dz = zk - z;
+    if (abs(dz) > 3.0 * uFalloff) continue;
+    float w = exp(-float(k * k) / (2.0 * sigma * sigma));
+    sum += (z + clamp(dz, -uFalloff, uFalloff)) * w;
     wsum += w;
   }
   outDepth = sum / wsum;

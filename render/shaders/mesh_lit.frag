@@ -24,9 +24,14 @@ void main() {
   vec3 albedo = uColour.rgb;
   float f0 = 0.04, power = 600.0, mirror = 1.0;
   if (uMaterial == 1) {
-    // Wood: grain rings along x, warped; a satin finish.
-    float g = sin(vWorldPos.x * 1400.0 + 14.0 * sin(vWorldPos.y * 40.0) + 4.0 * sin(vWorldPos.x * 90.0 + vWorldPos.y * 17.0));
-    albedo = vec3(0.30, 0.17, 0.09) * (0.93 + 0.07 * g);
+    // Wood: planks 12 cm wide along x with dark seams, a warped grain along each and fine fibres.
+    float plank = floor(vWorldPos.y / 0.12);
+    float u = vWorldPos.x + 0.37 * plank, w = fract(vWorldPos.y / 0.12);
+    float g = sin(u * 240.0 + 5.0 * sin(w * 6.3 + plank) + 2.0 * sin(u * 37.0 + plank * 1.7));
+    float fibre = sin(u * 2300.0 + 40.0 * w);
+    float seam = smoothstep(0.0, 0.012, w) * smoothstep(1.0, 0.988, w);
+    albedo = vec3(0.30, 0.17, 0.09) * (0.92 + 0.06 * g + 0.02 * fibre) * (0.55 + 0.45 * seam) *
+             (0.9 + 0.1 * fract(sin(plank * 12.9898) * 43758.5453));
     f0 = 0.03;
     power = 60.0;
     mirror = 0.5;
