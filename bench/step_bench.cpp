@@ -15,9 +15,11 @@
 namespace sph::bench {
 namespace {
 
-SceneDesc damBreakScene(uint32_t inN, std::vector<EffectDesc> inEffects, KernelType inKernel, SolverType inSolver) {
+SceneDesc damBreakScene(uint32_t inN, std::vector<EffectDesc> inEffects, KernelType inKernel, SolverType inSolver,
+                        bool inPairLists) {
   SceneDesc s;
   s.solver.type = inSolver;
+  s.solver.pairLists = inPairLists;
   s.fluid.kernel = inKernel;
   s.name = "bench_dam_break";
   const float spacing = 0.01f;
@@ -36,9 +38,11 @@ SceneDesc damBreakScene(uint32_t inN, std::vector<EffectDesc> inEffects, KernelT
 }
 
 void runStep(benchmark::State& ioState, std::vector<EffectDesc> inEffects,
-             KernelType inKernel = KernelType::CubicSpline, SolverType inSolver = SolverType::Wcsph) {
+             KernelType inKernel = KernelType::CubicSpline, SolverType inSolver = SolverType::Wcsph,
+             bool inPairLists = true) {
   const uint32_t n = static_cast<uint32_t>(ioState.range(0));
-  auto created = World::create(damBreakScene(n, std::move(inEffects), inKernel, inSolver), static_cast<int>(ioState.range(1)));
+  auto created = World::create(damBreakScene(n, std::move(inEffects), inKernel, inSolver, inPairLists),
+                               static_cast<int>(ioState.range(1)));
   if (!created) {
     ioState.SkipWithError(created.message().c_str());
     return;
@@ -80,6 +84,10 @@ void BM_WcsphStepWendland(benchmark::State& ioState) {
 void BM_DfsphStep(benchmark::State& ioState) {
   runStep(ioState, {{"viscosity", {{"nu", 0.002f}}}}, KernelType::CubicSpline, SolverType::Dfsph);
 }
+/// The same DFSPH step with its iterations walking the cells instead of the density pass's pair lists.
+void BM_DfsphStepCellWalk(benchmark::State& ioState) {
+  runStep(ioState, {{"viscosity", {{"nu", 0.002f}}}}, KernelType::CubicSpline, SolverType::Dfsph, false);
+}
 void BM_WcsphStepNoEffects(benchmark::State& ioState) { runStep(ioState, {}); }
 void BM_WcsphStepXsph(benchmark::State& ioState) { runStep(ioState, {{"xsph", {}}}); }
 void BM_WcsphStepViscosityXsph(benchmark::State& ioState) {
@@ -104,6 +112,7 @@ void effectSizes(benchmark::internal::Benchmark* ioB) {
 
 BENCHMARK(BM_WcsphStep)->Apply(sizes);
 BENCHMARK(BM_DfsphStep)->Apply(sizes);
+BENCHMARK(BM_DfsphStepCellWalk)->Apply(sizes);
 BENCHMARK(BM_WcsphStepWendland)->Apply(effectSizes);
 BENCHMARK(BM_WcsphStepNoEffects)->Apply(effectSizes);
 BENCHMARK(BM_WcsphStepXsph)->Apply(effectSizes);

@@ -67,6 +67,41 @@ TEST(Dfsph, DivergenceErrorStaysBoundedDuringADamBreak) {
   expectSane(*w, n, budget);
 }
 
+TEST(Dfsph, PairListsGiveTheCellWalksResult) {
+  // The iterations over the density pass's pair lists sum the same terms as walking the cells, in another
+  // order. One step of a dam break agrees to float rounding (measured: 1e-7 relative in the density
+  // error); later steps drift apart chaotically (the clamp and the neighbour-count threshold turn
+  // rounding into discrete changes, ~10x per step here), so the run is compared by its physics instead.
+  SceneDesc scene = test::damBreak(0.04f);
+  scene.solver.type = SolverType::Dfsph;
+  scene.solver.pairLists = true;
+  auto listed = make(scene);
+  scene.solver.pairLists = false;
+  auto walked = make(scene);
+  const StepStatus a = listed->step(1.0f), b = walked->step(1.0f);
+  EXPECT_EQ(a.densityIterations, b.densityIterations);
+  EXPECT_NEAR(a.densityError, b.densityError, 1e-5 * b.densityError);
+  const ParticleStore &p = listed->particles(), &q = walked->particles();
+  ASSERT_EQ(p.size(), q.size());
+  float worst = 0.0f;
+  for (uint32_t i = 0; i < p.size(); ++i)
+    for (ColumnId c : {ParticleStore::kPosX, ParticleStore::kPosY, ParticleStore::kPosZ, ParticleStore::kVelX,
+                       ParticleStore::kVelY, ParticleStore::kVelZ})
+      worst = std::max(worst, std::abs(p.floats(c)[i] - q.floats(c)[i]));
+  EXPECT_LT(worst, 1e-6f) << "largest difference in a position (m) or velocity (m/s) after one step";
+  // Over 0.1 s both converge every step and hold the same energy to a few percent.
+  const double budget = energyBudget(*listed, 0.0f);
+  for (World* w : {listed.get(), walked.get()}) {
+    for (int k = 0; k < 40; ++k) {
+      const StepStatus s = w->step(1.0f);
+      EXPECT_EQ(s.flags & kSolverNotConverged, 0u) << "step " << k;
+    }
+  }
+  EXPECT_NEAR(listed->time(), walked->time(), 0.1 * walked->time());
+  expectSane(*listed, p.size(), budget);
+  expectSane(*walked, q.size(), budget);
+}
+
 TEST(Dfsph, MomentumIsConservedWithoutGravityOrColliders) {
   SceneDesc scene = test::blockScene({0, 0, 0}, {0.2f, 0.2f, 0.2f}, 0.02f);
   scene.gravity = {0, 0, 0};

@@ -174,7 +174,7 @@ void readSolver(Reader& ioR, const Json& inJ, SolverDesc& ioS) {
   const std::string p = "/solver";
   if (!ioR.object(inJ, p, {"type", "gamma", "speed_of_sound", "cfl", "max_time_step", "min_time_step",
                            "density_tolerance", "divergence_tolerance", "max_iterations", "warm_start",
-                           "divergence_solve"}))
+                           "divergence_solve", "pair_lists"}))
     return;
   const int t = ioR.choice(inJ, "type", p, {"wcsph", "dfsph"}, false);
   if (t >= 0) ioS.type = static_cast<SolverType>(t);
@@ -193,6 +193,7 @@ void readSolver(Reader& ioR, const Json& inJ, SolverDesc& ioS) {
   ioR.integer(inJ, "max_iterations", p, ioS.maxIterations, 1, 10000);
   ioR.boolean(inJ, "warm_start", p, ioS.warmStart);
   ioR.boolean(inJ, "divergence_solve", p, ioS.divergenceSolve);
+  ioR.boolean(inJ, "pair_lists", p, ioS.pairLists);
   if (ioS.minTimeStep > ioS.maxTimeStep)
     ioR.error(p + "/min_time_step", "must not exceed max_time_step (" + fmt(ioS.maxTimeStep) + ")");
 }

@@ -19,22 +19,30 @@
 #include <array>
 
 #include "grid/cell_gather.h"
+#include "grid/pair_list.h"
 #include "passes/fluid_view.h"
 
 namespace sph {
 
 /// Density, DFSPH factor and neighbour count (including the particle itself) of every particle. The wall
 /// share of density and its gradient must already be in rho's wall part: inWallPhi(i, grad) returns
-/// rho0 * Phi_i and writes rho0 * grad Phi_i. inOut(i, rho, alpha, neighbours).
+/// rho0 * Phi_i and writes rho0 * grad Phi_i. inOut(i, rho, alpha, neighbours). With outPairs, also
+/// lists every pair (i, j != i) with m_j grad W_ij; inIndex[i] = float(i).
 template <class F, class K, class Wall, class Out>
 void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const FluidView& inV,
-                           const Wall& inWallPhi, const Out& inOut) {
-  inPool.parallelFor(inV.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-    CellGather<F, 1> gather(inGrid, inV.x, inV.y, inV.z, {inV.m});
+                           const float* inIndex, const Wall& inWallPhi, const Out& inOut, PairList* outPairs) {
+  if (outPairs) outPairs->reset(inV.n, TaskPool::blockCount(inV.n, kPassBlock));
+  PairList unused;
+  PairList& list = outPairs ? *outPairs : unused;
+  inPool.parallelFor(inV.n, kPassBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    CellGather<F, 2> gather(inGrid, inV.x, inV.y, inV.z, {inV.m, inIndex});
+    PairBlock* pairs = outPairs ? &list.blocks[inBlock] : nullptr;
     for (uint32_t i = inBegin; i < inEnd;) {
       const uint32_t groupEnd = gather.gather(i, inEnd);
       const float* m = gather.col(0);
+      const float* index = gather.col(1);
       for (; i < groupEnd; ++i) {
+        if (pairs) pairs->reserve(gather.count()), list.begin[i] = pairs->size;
         F rho(0.0f), gx(0.0f), gy(0.0f), gz(0.0f), sq(0.0f), count(0.0f);
         gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
           const F r = simd::sqrt(inR2);
@@ -47,7 +55,17 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
           gz = simd::fma(s, inDz, gz);
           sq = simd::fma(s * s, inR2, sq);
           count += simd::select(inMask, F(1.0f), F(0.0f));
+          // The pair list: every neighbour but i itself (r = 0; a duplicate at r = 0 has G = 0 anyway).
+          if (pairs) {
+            const auto keep = inMask & (inR2 > F(0.0f));
+            const uint32_t at = pairs->size;
+            pairs->size += static_cast<uint32_t>(simd::compressStore(pairs->j.data() + at, keep, simd::load<F>(index + inK)));
+            simd::compressStore(pairs->gx.data() + at, keep, s * inDx);
+            simd::compressStore(pairs->gy.data() + at, keep, s * inDy);
+            simd::compressStore(pairs->gz.data() + at, keep, s * inDz);
+          }
         });
+        if (pairs) list.end[i] = pairs->size;
         Vec3 wallGrad;
         const float wallRho = inWallPhi(i, wallGrad);
         const Vec3 g{simd::reduceAdd(gx) + wallGrad.x, simd::reduceAdd(gy) + wallGrad.y, simd::reduceAdd(gz) + wallGrad.z};
@@ -81,6 +99,62 @@ void dfsphDensityChange(const TaskPool& inPool, const CellGrid& inGrid, const K&
         const float wall = inRho0 * (inV.vx[i] * inV.wgx[i] + inV.vy[i] * inV.wgy[i] + inV.vz[i] * inV.wgz[i]);
         inOut(i, simd::reduceAdd(sum) + wall);
       }
+    }
+  });
+}
+
+/// Calls inFn(mask, index, gx, gy, gz) for each W-lane chunk of particle i's pairs in inBlock; lanes past
+/// the last pair are masked and their index is 0.
+template <class F, class Fn>
+inline void forEachPair(const PairBlock& inBlock, uint32_t inBegin, uint32_t inEnd, Fn&& inFn) {
+  constexpr int W = simd::Traits<F>::kWidth;
+  for (uint32_t k = inBegin; k < inEnd; k += W) {
+    const auto mask = simd::tailMask<F>(static_cast<int>(inEnd - k));
+    const F index = simd::select(mask, simd::load<F>(inBlock.j.data() + k), F(0.0f));
+    inFn(mask, index, simd::select(mask, simd::load<F>(inBlock.gx.data() + k), F(0.0f)),
+         simd::select(mask, simd::load<F>(inBlock.gy.data() + k), F(0.0f)),
+         simd::select(mask, simd::load<F>(inBlock.gz.data() + k), F(0.0f)));
+  }
+}
+
+/// dfsphDensityChange over the pairs of the last density pass (positions unchanged since).
+template <class F, class Out>
+void dfsphDensityChangeListed(const TaskPool& inPool, const PairList& inPairs, float inRho0, const FluidView& inV,
+                              const Out& inOut) {
+  inPool.parallelFor(inV.n, kPassBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    const PairBlock& pairs = inPairs.blocks[inBlock];
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      const F vxi(inV.vx[i]), vyi(inV.vy[i]), vzi(inV.vz[i]);
+      F sum(0.0f);
+      forEachPair<F>(pairs, inPairs.begin[i], inPairs.end[i], [&](auto, F inJ, F inGx, F inGy, F inGz) {
+        sum = simd::fma(vxi - simd::gather(inV.vx, inJ), inGx,
+                        simd::fma(vyi - simd::gather(inV.vy, inJ), inGy, simd::fma(vzi - simd::gather(inV.vz, inJ), inGz, sum)));
+      });
+      const float wall = inRho0 * (inV.vx[i] * inV.wgx[i] + inV.vy[i] * inV.wgy[i] + inV.vz[i] * inV.wgz[i]);
+      inOut(i, simd::reduceAdd(sum) + wall);
+    }
+  });
+}
+
+/// dfsphPressureVelocity over the pairs of the last density pass (positions unchanged since).
+template <class F>
+void dfsphPressureVelocityListed(const TaskPool& inPool, const PairList& inPairs, float inRho0, float inDt,
+                                 const float* inP, const FluidView& ioV) {
+  inPool.parallelFor(ioV.n, kPassBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    const PairBlock& pairs = inPairs.blocks[inBlock];
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      const F pi(inP[i]);
+      F ax(0.0f), ay(0.0f), az(0.0f);
+      forEachPair<F>(pairs, inPairs.begin[i], inPairs.end[i], [&](auto, F inJ, F inGx, F inGy, F inGz) {
+        const F s = pi + simd::gather(inP, inJ);
+        ax = simd::fma(s, inGx, ax);
+        ay = simd::fma(s, inGy, ay);
+        az = simd::fma(s, inGz, az);
+      });
+      const float wall = 2.0f * inRho0 * inP[i];  // pressure mirroring, as dfsphPressureVelocity
+      ioV.vx[i] -= inDt * (simd::reduceAdd(ax) + wall * ioV.wgx[i]);
+      ioV.vy[i] -= inDt * (simd::reduceAdd(ay) + wall * ioV.wgy[i]);
+      ioV.vz[i] -= inDt * (simd::reduceAdd(az) + wall * ioV.wgz[i]);
     }
   });
 }

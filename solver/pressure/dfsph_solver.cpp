@@ -42,10 +42,20 @@ void DfsphSolver::computeDensityAndFactor(const DfsphContext& inCtx, ParticleSto
     count[inI] = inCount;
     v.vol[inI] = v.m[inI] / inRho;
   };
+  // Pair lists for the iterations, unless disabled or past the float-encoded index's exact range.
+  const bool lists = m_desc.pairLists && v.n < (1u << 24);
+  m_pairs.count = 0;
+  // Padded like the store's columns: the cell walk loads whole batches past the last particle.
+  if (m_index.size() < std::size_t(v.n) + simd::kWidthW) {
+    const std::size_t from = m_index.size();
+    m_index.resize(std::size_t(v.n) + v.n / 2 + simd::kWidthW);
+    for (std::size_t i = from; i < m_index.size(); ++i) m_index[i] = static_cast<float>(i);
+  }
+  PairList* pairs = lists ? &m_pairs : nullptr;
   if (inCtx.kernel == KernelType::CubicSpline) {
-    dfsphDensityAndFactor<F>(inCtx.pool, inCtx.grid, CubicSpline(inCtx.grid.radius()), v, wall, out);
+    dfsphDensityAndFactor<F>(inCtx.pool, inCtx.grid, CubicSpline(inCtx.grid.radius()), v, m_index.data(), wall, out, pairs);
   } else {
-    dfsphDensityAndFactor<F>(inCtx.pool, inCtx.grid, WendlandC2(inCtx.grid.radius()), v, wall, out);
+    dfsphDensityAndFactor<F>(inCtx.pool, inCtx.grid, WendlandC2(inCtx.grid.radius()), v, m_index.data(), wall, out, pairs);
   }
 }
 
@@ -87,13 +97,24 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   lastDt = dt;
   std::vector<float>& pressure = m_pressure;
   pressure.assign(n, 0.0f);
+  // The two sums of an iteration: over the pair list when the density pass built one for these
+  // positions, else by walking the cells (the reference path, and the one for huge counts).
+  const bool listed = m_pairs.count == n && n > 0;
+  auto densityChange = [&](const auto& inOut) {
+    if (listed) dfsphDensityChangeListed<F>(inCtx.pool, m_pairs, rho0, v, inOut);
+    else dfsphDensityChange<F>(inCtx.pool, inCtx.grid, inKernel, rho0, v, inOut);
+  };
+  auto pressureVelocity = [&](const float* inP) {
+    if (listed) dfsphPressureVelocityListed<F>(inCtx.pool, m_pairs, rho0, dt, inP, v);
+    else dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, dt, inP, v);
+  };
   if (warm) {
-    dfsphDensityChange<F>(inCtx.pool, inCtx.grid, inKernel, rho0, v, [&](uint32_t inI, float inDrho) {
+    densityChange([&](uint32_t inI, float inDrho) {
       const float last = stored[inI] * warmScale;
       pressure[inI] = sourceOf(inI, inDrho) > 0.0f ? 0.5f * last : 0.0f;
       delta[inI] = pressure[inI];
     });
-    dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, dt, delta, v);
+    pressureVelocity(delta);
   }
 
   const int minIterations = inDivergence ? 1 : 2;
@@ -109,13 +130,13 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
       delta[inI] = sPos * alpha[inI] * invDt2;
       blockError[inI / kPassBlock] += sPos;
     };
-    dfsphDensityChange<F>(inCtx.pool, inCtx.grid, inKernel, rho0, v, source);
+    densityChange(source);
     double sum = 0;
     for (const double e : blockError) sum += e;
     report.error = n > 0 ? static_cast<float>(sum / (double(n) * rho0)) : 0.0f;
     if ((report.iterations >= minIterations && report.error <= tolerance) || report.iterations >= m_desc.maxIterations)
       break;
-    dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, dt, delta, v);
+    pressureVelocity(delta);
     inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
       for (uint32_t i = inBegin; i < inEnd; ++i) pressure[i] += delta[i];
     });

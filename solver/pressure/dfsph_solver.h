@@ -20,6 +20,7 @@
 #include "colliders/collider.h"
 #include "core/parallel.h"
 #include "grid/cell_grid.h"
+#include "grid/pair_list.h"
 #include "passes/fluid_view.h"
 #include "passes/sph_passes.h"
 #include "sph/scene.h"
@@ -64,6 +65,8 @@ class DfsphSolver {
   ColumnId m_kappa, m_kappaV;                // persistent: last P of the density and divergence solves
   float m_lastDensityDt = 0.0f, m_lastDivergenceDt = 0.0f;  // the steps they were solved for
   std::vector<float> m_pressure;             // this solve's P, reused across steps
+  std::vector<float> m_index;                // float(i), the pair list's index column
+  PairList m_pairs;                          // the density pass's pairs, for both solves of the step
 };
 
 }  // namespace sph

@@ -39,6 +39,8 @@ struct SolverDesc {
   int maxIterations = 100;              ///< per solve; reaching it is reported (kSolverNotConverged)
   bool warmStart = true;                ///< start each solve from the last step's pressure
   bool divergenceSolve = true;          ///< false: density solve only (cheaper, more oscillation)
+  bool pairLists = true;                ///< iterations over per-pair lists built by the density pass
+                                        ///< (16 bytes per pair); false walks the cells every iteration
 };
 
 /// A box of fluid particles on a lattice.

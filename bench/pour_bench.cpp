@@ -1,0 +1,59 @@
+// The pour, simulation only (no rendering): scenes/pour.json from start to end on 2 threads, one
+// iteration per variant (a whole pour is seconds of wall time). Counters: simulated seconds per wall
+// second over the whole pour (the real-time target is >= 1), particles at the end and how many are in
+// the cup (inside its inner radius, below its rim), steps, mean step, and ms per step by stage. The
+// variant pair_lists:0 runs DFSPH's iterations by walking the cells, for the before/after.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "io/scene_loader.h"
+#include "sph/world.h"
+
+namespace sph::bench {
+namespace {
+
+void BM_Pour(benchmark::State& ioState) {
+  auto scene = loadScene(std::string(SPH_SCENES_DIR) + "/pour.json");
+  if (!scene) return ioState.SkipWithError(scene.message().c_str());
+  scene.value().solver.pairLists = ioState.range(0) != 0;
+  double wall = 0, simulated = 0;
+  uint32_t inCup = 0, particles = 0;
+  StageTimes t;
+  for (auto _ : ioState) {
+    auto created = World::create(scene.value(), 2);
+    if (!created) return ioState.SkipWithError(created.message().c_str());
+    World& w = *created.value();
+    const auto start = std::chrono::steady_clock::now();
+    w.advanceTo(scene.value().duration);
+    wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    simulated = w.time();
+    t = w.stageTimes();
+    // The teacup stands at the origin: inner radius 30-38 mm, rim at z = 61.5 mm.
+    const ParticleStore& p = w.particles();
+    particles = p.size();
+    inCup = 0;
+    for (uint32_t i = 0; i < p.size(); ++i) {
+      const float x = p.floats(ParticleStore::kPosX)[i], y = p.floats(ParticleStore::kPosY)[i],
+                  z = p.floats(ParticleStore::kPosZ)[i];
+      inCup += std::sqrt(x * x + y * y) < 0.04f && z > 0.0f && z < 0.0615f ? 1 : 0;
+    }
+  }
+  const double steps = std::max<double>(1, double(t.steps));
+  ioState.counters["sim_per_wall"] = wall > 0 ? simulated / wall : 0;
+  ioState.counters["particles"] = particles;
+  ioState.counters["in_cup"] = inCup;
+  ioState.counters["steps"] = double(t.steps);
+  ioState.counters["dt_ms"] = 1e3 * simulated / steps;
+  ioState.counters["step_ms"] = t.total / steps;
+  ioState.counters["density_ms"] = t.density / steps;
+  ioState.counters["divergence_ms"] = t.divergence / steps;
+  ioState.counters["pressure_ms"] = t.pressure / steps;
+  ioState.counters["collide_ms"] = t.collide / steps;
+}
+
+BENCHMARK(BM_Pour)->Arg(1)->Arg(0)->ArgName("pair_lists")->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+
+}  // namespace
+}  // namespace sph::bench

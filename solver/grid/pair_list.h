@@ -1,0 +1,58 @@
+// PairList: each particle's neighbours with one precomputed vector per pair, for passes that run many
+// times over positions that do not move (DFSPH's Jacobi iterations: Bender & Koschier 2017 sec. 4 solve
+// with x fixed, so W_ij and grad W_ij are the same in every iteration; SPlisHSPlasH keeps neighbour lists
+// for the same reason). A pass that builds it (the density pass, which visits every pair anyway) writes,
+// per pair, the neighbour's index and G_ij = m_j grad W_ij (16 bytes); an iteration then reads
+// contiguous pairs and gathers only the neighbour's changing value (velocity or pressure) instead of
+// re-packing and re-testing all candidates of the 27 cells.
+//
+// Storage is per pass block (the same fixed blocks every pass uses), so blocks build in parallel without
+// a count-then-fill pass, and each particle records where its pairs sit in its block.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "simd/wide.h"
+
+namespace sph {
+
+/// The pairs of the particles of one pass block.
+struct PairBlock {
+  std::vector<float> j;           ///< neighbour index, float-encoded (exact below 2^24)
+  std::vector<float> gx, gy, gz;  ///< m_j grad W_ij
+  uint32_t size = 0;              ///< pairs written
+
+  /// Room for inMore pairs plus one batch of slack (compressed stores write a whole batch).
+  void reserve(uint32_t inMore) {
+    const std::size_t need = std::size_t(size) + inMore + simd::kWidthW;
+    if (j.size() >= need) return;
+    const std::size_t cap = need * 3 / 2;
+    // Zero-filled: lanes past a particle's last pair are read (then masked), so they hold index 0.
+    j.resize(cap, 0.0f), gx.resize(cap, 0.0f), gy.resize(cap, 0.0f), gz.resize(cap, 0.0f);
+  }
+};
+
+/// Pairs of every particle, valid for the positions they were built from.
+struct PairList {
+  std::vector<PairBlock> blocks;
+  std::vector<uint32_t> begin, end;  ///< per particle: its pairs in its block
+  uint32_t count = 0;                ///< particles the list was built for (0 = not built)
+
+  /// Prepares for inN particles in blocks of inBlockSize; keeps the blocks' memory.
+  void reset(uint32_t inN, uint32_t inBlockCount) {
+    if (blocks.size() < inBlockCount) blocks.resize(inBlockCount);
+    for (PairBlock& b : blocks) b.size = 0;
+    begin.resize(inN);
+    end.resize(inN);
+    count = inN;
+  }
+  /// Total pairs (a diagnostic: memory is 16 bytes per pair).
+  std::size_t pairs() const {
+    std::size_t n = 0;
+    for (const PairBlock& b : blocks) n += b.size;
+    return n;
+  }
+};
+
+}  // namespace sph
