@@ -75,6 +75,15 @@ float Primitive::distance(float inX, float inY, float inZ, Vec3& outN) const {
   return 1e30f;
 }
 
+float Primitive::distanceOnly(float inX, float inY, float inZ) const {
+  if (kind != Kind::Mesh) {
+    Vec3 n;
+    return distance(inX, inY, inZ, n);
+  }
+  const Vec3 d{inX - a.x, inY - a.y, inZ - a.z};
+  return mesh->distanceOnly({dot(d, rx), dot(d, ry), dot(d, rz)});
+}
+
 int Primitive::walls(float inX, float inY, float inZ, float* outD, Vec3* outN) const {
   if (kind == Kind::OpenBox && inX > a.x && inX < b.x && inY > a.y && inY < b.y && inZ > a.z && inZ < b.z) {
     outD[0] = inX - a.x, outN[0] = {1, 0, 0};

@@ -49,6 +49,9 @@ struct Primitive {
   /// the shell  outer box minus the cavity extended upwards:  phi = max(phi_outer, -phi_cavity), whose
   /// normal inside the cavity is the nearest inner face's (no internal faces, unlike a union of slabs).
   float distance(float inX, float inY, float inZ, Vec3& outN) const;
+  /// The same signed distance without the normal (a mesh then samples its field once, not seven times):
+  /// for the inside tests of contacts, most of which find no contact.
+  float distanceOnly(float inX, float inY, float inZ) const;
   /// The walls near a point as separate planar pieces, for the density term's corner rule: inside the
   /// open box's cavity its five inner faces, otherwise the single distance(). Returns the count (<= 5).
   int walls(float inX, float inY, float inZ, float* outD, Vec3* outN) const;

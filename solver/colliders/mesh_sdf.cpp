@@ -111,6 +111,12 @@ float MeshSdf::trilinear(Vec3 inP) const {
   return (c00 * (1 - v) + c10 * v) * (1 - w) + (c01 * (1 - v) + c11 * v) * w;
 }
 
+float MeshSdf::distanceOnly(Vec3 inP) const {
+  const Vec3 l = lo(), u = hi();
+  if (!(inP.x > l.x && inP.y > l.y && inP.z > l.z && inP.x < u.x && inP.y < u.y && inP.z < u.z)) return m_band;
+  return trilinear(inP);
+}
+
 float MeshSdf::distance(Vec3 inP, Vec3& outN) const {
   const Vec3 l = lo(), u = hi();
   // Outside the grid: at least the band away (NaN coordinates land here too and read as "no wall").

@@ -33,6 +33,8 @@ class MeshSdf {
   /// Distance (negative inside the solid) and unit normal (grad of the field) at a local point. Farther
   /// than 2/3 of the band (the support radius, as World builds it) the normal is not computed: (0, 0, 1).
   float distance(Vec3 inP, Vec3& outN) const;
+  /// The distance alone (one trilinear sample).
+  float distanceOnly(Vec3 inP) const;
   float band() const { return m_band; }
   Vec3 lo() const { return m_origin; }
   Vec3 hi() const { return m_origin + Vec3{float(m_nx - 1), float(m_ny - 1), float(m_nz - 1)} * m_cell; }

@@ -33,8 +33,9 @@ void TaskPool::parallelFor(uint32_t inCount, uint32_t inBlockSize, BlockFn inFn)
     const uint32_t end = std::min(inCount, begin + blockSize);
     inFn(inBlock, begin, end, inWorker);
   };
-  // One block or one thread: run inline, no task overhead (a serial scheduler still progresses).
-  if (blocks == 1 || m_threadCount == 1) {
+  // One block, one thread, or too little work to pay for waking a worker: run inline, no task overhead
+  // (a serial scheduler still progresses). The blocks and their order are the same either way.
+  if (blocks == 1 || m_threadCount == 1 || inCount < kSerialBelow) {
     for (uint32_t b = 0; b < blocks; ++b) runBlock(b, 0);
     return;
   }

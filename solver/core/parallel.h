@@ -34,6 +34,10 @@ class TaskPool {
     return inCount == 0 ? 0 : (inCount + inBlockSize - 1) / inBlockSize;
   }
 
+  /// Ranges shorter than this run on the calling thread: waking a sleeping worker costs tens of
+  /// microseconds on a VM, more than a pass over a few thousand particles gains from a second core.
+  static constexpr uint32_t kSerialBelow = 8192;
+
   /// Runs fn over [0, inCount) cut into blocks of inBlockSize (the last may be shorter); returns when all ran.
   void parallelFor(uint32_t inCount, uint32_t inBlockSize, BlockFn inFn) const;
 

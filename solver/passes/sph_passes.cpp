@@ -203,17 +203,18 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
       // the contact distance, found by bisection between the start of the step (x - dt v, outside) and
       // now. Projecting along the field's normal instead would push a particle that passed the middle
       // of a thin shell out of its far side: through the wall.
+      // The inside tests use the distance alone; only a contact needs the normal.
       for (const Primitive& p : inPrims) {
         Vec3 n;
-        if (p.kind != Primitive::Kind::Mesh || p.distance(ioV.x[i], ioV.y[i], ioV.z[i], n) - inRadius >= 0.0f) continue;
+        if (p.kind != Primitive::Kind::Mesh || p.distanceOnly(ioV.x[i], ioV.y[i], ioV.z[i]) - inRadius >= 0.0f) continue;
         const Vec3 now{ioV.x[i], ioV.y[i], ioV.z[i]};
         const Vec3 start = now - Vec3{ioV.vx[i], ioV.vy[i], ioV.vz[i]} * inDt;
-        if (p.distance(start.x, start.y, start.z, n) - inRadius < 0.0f) continue;  // was inside already
+        if (p.distanceOnly(start.x, start.y, start.z) - inRadius < 0.0f) continue;  // was inside already
         float lo = 0.0f, hi = 1.0f;
         for (int k = 0; k < 12; ++k) {
           const float mid = 0.5f * (lo + hi);
           const Vec3 q = start + (now - start) * mid;
-          (p.distance(q.x, q.y, q.z, n) - inRadius >= 0.0f ? lo : hi) = mid;
+          (p.distanceOnly(q.x, q.y, q.z) - inRadius >= 0.0f ? lo : hi) = mid;
         }
         // From the contact point the rest of the step's motion continues along the wall (its normal part
         // removed): stopping at the contact point instead froze sliding particles while they kept their
@@ -232,6 +233,7 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
       for (int sweep = 0; sweep < 4; ++sweep) {
         bool inside = false;
         for (const Primitive& p : inPrims) {
+          if (p.distanceOnly(ioV.x[i], ioV.y[i], ioV.z[i]) - inRadius >= 0.0f) continue;
           Vec3 n;
           const float d = p.distance(ioV.x[i], ioV.y[i], ioV.z[i], n) - inRadius;
           if (d >= 0.0f) continue;
