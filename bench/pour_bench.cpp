@@ -19,7 +19,7 @@ void BM_Pour(benchmark::State& ioState) {
   if (!scene) return ioState.SkipWithError(scene.message().c_str());
   scene.value().solver.pairLists = ioState.range(0) != 0;
   double wall = 0, simulated = 0;
-  uint32_t inCup = 0, particles = 0;
+  uint32_t inCup = 0, spilled = 0, particles = 0;
   StageTimes t;
   for (auto _ : ioState) {
     auto created = World::create(scene.value(), 2);
@@ -33,17 +33,20 @@ void BM_Pour(benchmark::State& ioState) {
     // The teacup stands at the origin: inner radius 30-38 mm, rim at z = 61.5 mm.
     const ParticleStore& p = w.particles();
     particles = p.size();
-    inCup = 0;
+    inCup = spilled = 0;
     for (uint32_t i = 0; i < p.size(); ++i) {
       const float x = p.floats(ParticleStore::kPosX)[i], y = p.floats(ParticleStore::kPosY)[i],
                   z = p.floats(ParticleStore::kPosZ)[i];
-      inCup += std::sqrt(x * x + y * y) < 0.04f && z > 0.0f && z < 0.0615f ? 1 : 0;
+      const bool cup = std::sqrt(x * x + y * y) < 0.04f && z > 0.0f && z < 0.0615f;
+      inCup += cup ? 1 : 0;
+      spilled += !cup && z < 0.01f ? 1 : 0;  // on the table; the rest is still in flight
     }
   }
   const double steps = std::max<double>(1, double(t.steps));
   ioState.counters["sim_per_wall"] = wall > 0 ? simulated / wall : 0;
   ioState.counters["particles"] = particles;
   ioState.counters["in_cup"] = inCup;
+  ioState.counters["spilled"] = spilled;
   ioState.counters["steps"] = double(t.steps);
   ioState.counters["dt_ms"] = 1e3 * simulated / steps;
   ioState.counters["step_ms"] = t.total / steps;
