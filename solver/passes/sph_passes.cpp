@@ -229,8 +229,10 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
         respond(i, p, n);
         moved = true;
       }
-      // A few sweeps: leaving one solid (or one face of a concave mesh corner) may enter the next.
-      for (int sweep = 0; sweep < 4; ++sweep) {
+      // A few sweeps: leaving one solid (or one face of a concave mesh corner) may enter the next; the
+      // alternating projections converge geometrically in a corner (4 sweeps left a particle 0.4 um inside
+      // the cup's floor-wall corner, measured).
+      for (int sweep = 0; sweep < 8; ++sweep) {
         bool inside = false;
         for (const Primitive& p : inPrims) {
           if (p.distanceOnly(ioV.x[i], ioV.y[i], ioV.z[i]) - inRadius >= 0.0f) continue;
