@@ -11,6 +11,7 @@
 #include "fullscreen_vert.h"
 #include "lighting_glsl.h"
 #include "sphere_impostor_vert.h"
+#include "spheres/sphere_renderer.h"
 
 namespace sph::gl {
 
@@ -29,11 +30,7 @@ Result<std::unique_ptr<FluidRenderer>> FluidRenderer::create() {
   r->m_smoothProg = std::move(smooth.value());
   r->m_compositeProg = std::move(comp.value());
   // Same instance layout as the sphere view: one vec4 per particle from binding 0.
-  glCreateVertexArrays(1, &r->m_vao);
-  glEnableVertexArrayAttrib(r->m_vao, 0);
-  glVertexArrayAttribFormat(r->m_vao, 0, 4, GL_FLOAT, GL_FALSE, 0);
-  glVertexArrayAttribBinding(r->m_vao, 0, 0);
-  glVertexArrayBindingDivisor(r->m_vao, 0, 1);
+  r->m_vao = SphereRenderer::createInstanceVao();
   glCreateVertexArrays(1, &r->m_emptyVao);
   return r;
 }

@@ -23,12 +23,8 @@ Result<std::unique_ptr<SphereRenderer>> SphereRenderer::create(int inIcoLevel) {
   r->m_impostor = std::move(imp.value());
   r->m_mesh = std::move(mesh.value());
 
-  // Impostors: attribute 0 is the per-instance vec4 from binding 0; the quad comes from gl_VertexID.
-  glCreateVertexArrays(1, &r->m_vaoImpostor);
-  glEnableVertexArrayAttrib(r->m_vaoImpostor, 0);
-  glVertexArrayAttribFormat(r->m_vaoImpostor, 0, 4, GL_FLOAT, GL_FALSE, 0);
-  glVertexArrayAttribBinding(r->m_vaoImpostor, 0, 0);
-  glVertexArrayBindingDivisor(r->m_vaoImpostor, 0, 1);
+  // Impostors: the per-instance vec4 only; the quad comes from gl_VertexID.
+  r->m_vaoImpostor = createInstanceVao();
 
   // Icospheres: attribute 0 the unit-sphere vertex (binding 0), attribute 1 the instance (binding 1).
   const Icosphere ico = makeIcosphere(inIcoLevel);
@@ -48,6 +44,16 @@ Result<std::unique_ptr<SphereRenderer>> SphereRenderer::create(int inIcoLevel) {
   glVertexArrayBindingDivisor(r->m_vaoMesh, 1, 1);
   glVertexArrayElementBuffer(r->m_vaoMesh, r->m_icoEbo);
   return r;
+}
+
+GLuint SphereRenderer::createInstanceVao() {
+  GLuint vao = 0;
+  glCreateVertexArrays(1, &vao);
+  glEnableVertexArrayAttrib(vao, 0);
+  glVertexArrayAttribFormat(vao, 0, 4, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(vao, 0, 0);
+  glVertexArrayBindingDivisor(vao, 0, 1);
+  return vao;
 }
 
 SphereRenderer::~SphereRenderer() {

@@ -49,6 +49,9 @@ class SphereRenderer {
   /// Draws inCount instances from the region, then fences it.
   void draw(const SphereFrame& inFrame, const MappedRing::Region& inRegion, uint32_t inCount);
   MappedRing& ring() { return *m_ring; }
+  /// A vertex array whose attribute 0 is one SphereInstance per instance from binding 0 (the quad or the
+  /// sphere comes from elsewhere); the caller binds the ring region and owns the array.
+  static GLuint createInstanceVao();
   /// Counts ring (re)creations: regions acquired before a change are gone.
   std::size_t ringGeneration() const { return m_ringGeneration; }
 
