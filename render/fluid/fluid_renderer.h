@@ -62,11 +62,6 @@ class FluidRenderer {
   void compositePass(const FluidInput& inInput, const FluidLook& inLook, GLuint inSceneColour, glm::vec3 inSunDir,
                      glm::vec3 inSunColour, const RenderTarget& ioOut);
 
-  const RenderTarget& rawDepth() const { return m_depth; }
-  const RenderTarget& thickness() const { return m_thickness; }
-  /// The smoothed depth (the raw depth when the look asks for 0 iterations).
-  GLuint smoothedDepth() const { return m_smoothed; }
-
  private:
   FluidRenderer() = default;
   void bindParticles(const FluidInput& inInput, GLuint inProgram, float inRadius) const;
@@ -74,7 +69,7 @@ class FluidRenderer {
   Program m_depthProg, m_thicknessProg, m_smoothProg, m_compositeProg;
   GLuint m_vao = 0, m_emptyVao = 0;
   RenderTarget m_depth, m_thickness, m_pingA, m_pingB;
-  GLuint m_smoothed = 0;
+  GLuint m_smoothed = 0;  // the smoothed depth (the raw depth at 0 iterations), read by the composite
 };
 
 }  // namespace sph::gl

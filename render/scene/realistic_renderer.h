@@ -58,15 +58,14 @@ class RealisticRenderer {
   /// Renders into inTargetFbo (0 = window) of the given size, with inMeshes' lit materials.
   Result<bool> render(const RealisticFrame& inFrame, const MeshRenderer& inMeshes, const Quality& inQuality,
                       GLuint inTargetFbo, int inWidth, int inHeight);
-  /// The tea's look, derived from the spacing each frame except what the caller overrides here.
+  /// The tea's colour, index of refraction and debugging switches; its sizes and filter iterations are
+  /// set from the particle spacing and the preset each frame.
   FluidLook& look() { return m_look; }
   /// When on, render() waits for each pass and records its time in times().
   void setProfiling(bool inOn) { m_profile = inOn; }
   const PassTimes& times() const { return m_times; }
   /// The composite's HDR output (supersampled size), for tests.
   const RenderTarget& hdr() const { return m_hdr; }
-  FluidRenderer& fluid() { return *m_fluid; }
-  glm::vec3 sunDir() const { return m_sunDir; }
 
  private:
   RealisticRenderer() = default;

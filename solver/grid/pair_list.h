@@ -39,19 +39,13 @@ struct PairList {
   std::vector<uint32_t> begin, end;  ///< per particle: its pairs in its block
   uint32_t count = 0;                ///< particles the list was built for (0 = not built)
 
-  /// Prepares for inN particles in blocks of inBlockSize; keeps the blocks' memory.
+  /// Prepares for inN particles in inBlockCount pass blocks; keeps the blocks' memory.
   void reset(uint32_t inN, uint32_t inBlockCount) {
     if (blocks.size() < inBlockCount) blocks.resize(inBlockCount);
     for (PairBlock& b : blocks) b.size = 0;
     begin.resize(inN);
     end.resize(inN);
     count = inN;
-  }
-  /// Total pairs (a diagnostic: memory is 16 bytes per pair).
-  std::size_t pairs() const {
-    std::size_t n = 0;
-    for (const PairBlock& b : blocks) n += b.size;
-    return n;
   }
 };
 

@@ -32,17 +32,15 @@ template <class F, class K, class Wall, class Out>
 void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const FluidView& inV,
                            const float* inIndex, const Wall& inWallPhi, const Out& inOut, PairList* outPairs) {
   if (outPairs) outPairs->reset(inV.n, TaskPool::blockCount(inV.n, kPassBlock));
-  PairList unused;
-  PairList& list = outPairs ? *outPairs : unused;
   inPool.parallelFor(inV.n, kPassBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     CellGather<F, 2> gather(inGrid, inV.x, inV.y, inV.z, {inV.m, inIndex});
-    PairBlock* pairs = outPairs ? &list.blocks[inBlock] : nullptr;
+    PairBlock* pairs = outPairs ? &outPairs->blocks[inBlock] : nullptr;
     for (uint32_t i = inBegin; i < inEnd;) {
       const uint32_t groupEnd = gather.gather(i, inEnd);
       const float* m = gather.col(0);
       const float* index = gather.col(1);
       for (; i < groupEnd; ++i) {
-        if (pairs) pairs->reserve(gather.count()), list.begin[i] = pairs->size;
+        if (pairs) pairs->reserve(gather.count()), outPairs->begin[i] = pairs->size;
         F rho(0.0f), gx(0.0f), gy(0.0f), gz(0.0f), sq(0.0f), count(0.0f);
         gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
           const F r = simd::sqrt(inR2);
@@ -65,7 +63,7 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
             simd::compressStore(pairs->gz.data() + at, keep, s * inDz);
           }
         });
-        if (pairs) list.end[i] = pairs->size;
+        if (pairs) outPairs->end[i] = pairs->size;
         Vec3 wallGrad;
         const float wallRho = inWallPhi(i, wallGrad);
         const Vec3 g{simd::reduceAdd(gx) + wallGrad.x, simd::reduceAdd(gy) + wallGrad.y, simd::reduceAdd(gz) + wallGrad.z};
