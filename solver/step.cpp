@@ -148,7 +148,11 @@ StepStatus World::step(float inMaxDt) {
   // left them during it (the new particles join the next step's sort).
   poseBodies(m_time);
   const Clock::time_point start = Clock::now();
-  const StepStatus s = m_dfsph ? stepDfsph(inMaxDt) : stepWcsph(inMaxDt);
+  StepStatus s;
+  {
+    const TaskPool::Hold team(m_pool);  // the workers wait for the step's loops instead of sleeping
+    s = m_dfsph ? stepDfsph(inMaxDt) : stepWcsph(inMaxDt);
+  }
   // The bookkeeping both sequences share.
   m_time += s.dt;
   m_lastDt = s.dt;

@@ -2,19 +2,98 @@
 #include "core/parallel.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/task_group.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
+
+#if defined(__x86_64__) || defined(_M_X64) || defined(__i386__)
+#include <immintrin.h>
+#define SPH_SPIN_PAUSE() _mm_pause()
+#else
+#define SPH_SPIN_PAUSE() std::this_thread::yield()
+#endif
 
 namespace sph {
+
+namespace {
+// Set while this thread runs blocks of a held loop: a loop started from inside one runs serially.
+thread_local bool t_inHeldBlock = false;
+
+// One cache line per field that different threads write, so a claim does not also move the others.
+struct alignas(64) PaddedCounter {
+  std::atomic<uint32_t> value{0};
+};
+}  // namespace
 
 struct TaskPool::Impl {
   explicit Impl(int inThreads) : arena(inThreads) {}
   mutable tbb::task_arena arena;
+
+  // The held team (parallel.h). The caller publishes a loop by filling the fields below, then raising
+  // 'live' and 'seq'; workers enter a loop by counting themselves 'inside' and checking 'live', claim
+  // blocks from 'next' and count finished ones in 'done'. The caller rewrites the fields only after
+  // lowering 'live' and seeing nobody inside (both sides seq_cst: one of them sees the other).
+  tbb::task_group team;
+  std::atomic<bool> holding{false};
+  alignas(64) std::atomic<uint32_t> seq{0};
+  std::atomic<bool> live{false};
+  const BlockFn* fn = nullptr;
+  uint32_t count = 0, blockSize = 1, blocks = 0;
+  PaddedCounter next, done, inside;
+
+  void runBlock(uint32_t inBlock, uint32_t inWorker) const {
+    const uint32_t begin = inBlock * blockSize;
+    (*fn)(inBlock, begin, std::min(count, begin + blockSize), inWorker);
+  }
+  // Claims and runs blocks of the live loop until none is left.
+  void claim(uint32_t inWorker) {
+    t_inHeldBlock = true;
+    for (uint32_t b; (b = next.value.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
+      runBlock(b, inWorker);
+      done.value.fetch_add(1, std::memory_order_release);
+    }
+    t_inHeldBlock = false;
+  }
+  // A worker's life while the team is held: wait for a new loop, help with it, repeat.
+  void work(uint32_t inWorker) {
+    uint32_t seen = seq.load(std::memory_order_acquire);
+    for (;;) {
+      uint32_t now;
+      while ((now = seq.load(std::memory_order_acquire)) == seen) {
+        if (!holding.load(std::memory_order_acquire)) return;
+        SPH_SPIN_PAUSE();
+      }
+      seen = now;
+      inside.value.fetch_add(1, std::memory_order_seq_cst);
+      if (live.load(std::memory_order_seq_cst) && seq.load(std::memory_order_seq_cst) == now) claim(inWorker);
+      inside.value.fetch_sub(1, std::memory_order_release);
+    }
+  }
 };
+
+TaskPool::Hold::Hold(const TaskPool& inPool) : m_pool(nullptr) {
+  Impl& impl = *inPool.m_impl;
+  if (inPool.m_threadCount <= 1 || impl.holding.load(std::memory_order_relaxed)) return;
+  m_pool = &inPool;
+  impl.holding.store(true, std::memory_order_release);
+  impl.arena.execute([&] {
+    for (int w = 1; w < inPool.m_threadCount; ++w) impl.team.run([&impl, w] { impl.work(static_cast<uint32_t>(w)); });
+  });
+}
+
+TaskPool::Hold::~Hold() {
+  if (m_pool == nullptr) return;
+  Impl& impl = *m_pool->m_impl;
+  impl.holding.store(false, std::memory_order_release);
+  // A worker that never started runs its task here and returns at once.
+  impl.arena.execute([&] { impl.team.wait(); });
+}
 
 TaskPool::TaskPool(int inThreadCount) {
   const int hardware = std::max(1, tbb::info::default_concurrency());
@@ -33,9 +112,27 @@ void TaskPool::parallelFor(uint32_t inCount, uint32_t inBlockSize, BlockFn inFn)
     const uint32_t end = std::min(inCount, begin + blockSize);
     inFn(inBlock, begin, end, inWorker);
   };
+  Impl& impl = *m_impl;
+  // A held team (the common case inside a step): publish the loop, take blocks like any worker, wait
+  // for the last one and for every worker to leave it.
+  if (blocks > 1 && impl.holding.load(std::memory_order_relaxed) && !t_inHeldBlock) {
+    impl.fn = &inFn;
+    impl.count = inCount;
+    impl.blockSize = blockSize;
+    impl.blocks = blocks;
+    impl.next.value.store(0, std::memory_order_relaxed);
+    impl.done.value.store(0, std::memory_order_relaxed);
+    impl.live.store(true, std::memory_order_seq_cst);
+    impl.seq.fetch_add(1, std::memory_order_seq_cst);
+    impl.claim(0);
+    while (impl.done.value.load(std::memory_order_acquire) < blocks) SPH_SPIN_PAUSE();
+    impl.live.store(false, std::memory_order_seq_cst);
+    while (impl.inside.value.load(std::memory_order_seq_cst) != 0) SPH_SPIN_PAUSE();
+    return;
+  }
   // One block, one thread, or too little work to pay for waking a worker: run inline, no task overhead
   // (a serial scheduler still progresses). The blocks and their order are the same either way.
-  if (blocks == 1 || m_threadCount == 1 || inCount < kSerialBelow) {
+  if (blocks == 1 || m_threadCount == 1 || inCount < kSerialBelow || t_inHeldBlock) {
     for (uint32_t b = 0; b < blocks; ++b) runBlock(b, 0);
     return;
   }

@@ -5,6 +5,13 @@
 // or per-block partial results reduced afterwards in block order, therefore gives bit-identical results on
 // 1 or N threads. Each TaskPool owns its own tbb::task_arena, so two simulations with different thread
 // counts coexist in one process (no tbb::global_control, no global state).
+//
+// Holding the team: a step is ~40 short loops. Handing each to oneTBB lets the worker go back to sleep
+// between them, and waking it again costs more than a loop over a few thousand particles gains (the
+// 6 000-particle pour ran slower on two threads than on one). While a Hold lives, the pool's workers
+// stay inside one oneTBB task each and spin on the pool's next loop, so a loop costs two cache-line
+// hand-offs instead of a wake-up. Blocks are claimed from a shared counter by whoever is there, the
+// caller included, so a worker that never arrives costs time, never progress. Same blocks, same results.
 #pragma once
 
 #include <cstdint>
@@ -39,7 +46,21 @@ class TaskPool {
   static constexpr uint32_t kSerialBelow = 8192;
 
   /// Runs fn over [0, inCount) cut into blocks of inBlockSize (the last may be shorter); returns when all ran.
+  /// Called from inside a block, it runs serially on that thread.
   void parallelFor(uint32_t inCount, uint32_t inBlockSize, BlockFn inFn) const;
+
+  /// Keeps the workers spinning for this pool's loops from construction to destruction (see above).
+  /// Hold one around a burst of short loops issued from one thread, such as a step; not nestable.
+  class Hold {
+   public:
+    explicit Hold(const TaskPool& inPool);
+    ~Hold();
+    Hold(const Hold&) = delete;
+    Hold& operator=(const Hold&) = delete;
+
+   private:
+    const TaskPool* m_pool;  // null when there was nothing to hold (one thread, or already held)
+  };
 
  private:
   struct Impl;

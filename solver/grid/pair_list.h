@@ -17,8 +17,9 @@
 
 namespace sph {
 
-/// The pairs of the particles of one pass block.
-struct PairBlock {
+/// The pairs of the particles of one pass block; a cache line of its own, since its size is written per
+/// particle while the neighbouring block fills on the other thread.
+struct alignas(64) PairBlock {
   std::vector<float> j;           ///< neighbour index, float-encoded (exact below 2^24)
   std::vector<float> gx, gy, gz;  ///< m_j grad W_ij
   uint32_t size = 0;              ///< pairs written

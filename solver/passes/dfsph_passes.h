@@ -101,6 +101,12 @@ void dfsphDensityChange(const TaskPool& inPool, const CellGrid& inGrid, const K&
   });
 }
 
+/// The listed passes cut the particles finer than the density pass that built the lists (they have no
+/// per-block set-up, and a few thousand particles in 1024-blocks leave one of two threads idle); a
+/// sub-block reads the pair block it lies in.
+inline constexpr uint32_t kListBlock = 256;
+static_assert(kPassBlock % kListBlock == 0, "a list sub-block lies in one pair block");
+
 /// Calls inFn(mask, index, gx, gy, gz) for each W-lane chunk of particle i's pairs in inBlock; lanes past
 /// the last pair are masked and their index is 0.
 template <class F, class Fn>
@@ -119,8 +125,8 @@ inline void forEachPair(const PairBlock& inBlock, uint32_t inBegin, uint32_t inE
 template <class F, class Out>
 void dfsphDensityChangeListed(const TaskPool& inPool, const PairList& inPairs, float inRho0, const FluidView& inV,
                               const Out& inOut) {
-  inPool.parallelFor(inV.n, kPassBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-    const PairBlock& pairs = inPairs.blocks[inBlock];
+  inPool.parallelFor(inV.n, kListBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    const PairBlock& pairs = inPairs.blocks[inBegin / kPassBlock];
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       const F vxi(inV.vx[i]), vyi(inV.vy[i]), vzi(inV.vz[i]);
       F sum(0.0f);
@@ -138,8 +144,8 @@ void dfsphDensityChangeListed(const TaskPool& inPool, const PairList& inPairs, f
 template <class F>
 void dfsphPressureVelocityListed(const TaskPool& inPool, const PairList& inPairs, float inRho0, float inDt,
                                  const float* inP, const FluidView& ioV) {
-  inPool.parallelFor(ioV.n, kPassBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-    const PairBlock& pairs = inPairs.blocks[inBlock];
+  inPool.parallelFor(ioV.n, kListBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    const PairBlock& pairs = inPairs.blocks[inBegin / kPassBlock];
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       const F pi(inP[i]);
       F ax(0.0f), ay(0.0f), az(0.0f);

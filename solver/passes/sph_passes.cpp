@@ -171,7 +171,7 @@ void integratePosition(const TaskPool& inPool, const FluidView& ioV, float inDt)
 
 CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPrims, float inRadius, float inDt,
                       const FluidView& ioV) {
-  constexpr uint32_t kBlock = 4096;
+  constexpr uint32_t kBlock = 512;
   std::vector<CollideResult> blocks(TaskPool::blockCount(ioV.n, kBlock));
   inPool.parallelFor(ioV.n, kBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     CollideResult r;

@@ -119,20 +119,25 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
 
   const int minIterations = inDivergence ? 1 : 2;
   const float tolerance = inDivergence ? m_desc.divergenceTolerance : m_desc.densityTolerance;
-  std::vector<double> blockError(TaskPool::blockCount(n, kPassBlock));
+  // One sum per list sub-block (a cell-walk block covers several, all on its thread), each on a cache
+  // line of its own: the threads add to neighbouring sums on every particle.
+  struct alignas(64) BlockSum {
+    double value = 0.0;
+  };
+  std::vector<BlockSum> blockError(TaskPool::blockCount(n, kListBlock));
   SolveReport report;
   for (;;) {
-    std::fill(blockError.begin(), blockError.end(), 0.0);
+    std::fill(blockError.begin(), blockError.end(), BlockSum{});
     // Each particle's increment is its remaining compression over its factor (B&K 2017 eq. 11);
     // an expanded particle adds nothing (the clamp rho* >= rho0 that keeps a free surface free).
     auto source = [&](uint32_t inI, float inDrho) {
       const float sPos = std::max(sourceOf(inI, inDrho), 0.0f);
       delta[inI] = sPos * alpha[inI] * invDt2;
-      blockError[inI / kPassBlock] += sPos;
+      blockError[inI / kListBlock].value += sPos;
     };
     densityChange(source);
     double sum = 0;
-    for (const double e : blockError) sum += e;
+    for (const BlockSum& e : blockError) sum += e.value;
     report.error = n > 0 ? static_cast<float>(sum / (double(n) * rho0)) : 0.0f;
     if ((report.iterations >= minIterations && report.error <= tolerance) || report.iterations >= m_desc.maxIterations)
       break;
