@@ -150,7 +150,8 @@ StepStatus World::step(float inMaxDt) {
   const Clock::time_point start = Clock::now();
   StepStatus s;
   {
-    const TaskPool::Hold team(m_pool);  // the workers wait for the step's loops instead of sleeping
+    // Small steps: the workers wait for the step's loops instead of sleeping between them.
+    const TaskPool::Hold team(m_pool, m_store.size() < TaskPool::kHoldBelow);
     s = m_dfsph ? stepDfsph(inMaxDt) : stepWcsph(inMaxDt);
   }
   // The bookkeeping both sequences share.

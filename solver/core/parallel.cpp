@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <atomic>
 #include <thread>
+#include <vector>
 
 #if defined(__x86_64__) || defined(_M_X64) || defined(__i386__)
 #include <immintrin.h>
@@ -45,7 +46,12 @@ struct TaskPool::Impl {
   std::atomic<bool> live{false};
   const BlockFn* fn = nullptr;
   uint32_t count = 0, blockSize = 1, blocks = 0;
-  PaddedCounter next, done, inside;
+  // The blocks are cut into one contiguous range per thread; each thread starts on its own range and
+  // then helps with the others'. Contiguous ranges keep each thread's neighbour reads near the last
+  // block's (handing out blocks round-robin made the 1M-particle pass 16 % slower than oneTBB's split).
+  std::vector<PaddedCounter> next;
+  std::vector<uint32_t> rangeEnd;
+  PaddedCounter done, inside;
 
   void runBlock(uint32_t inBlock, uint32_t inWorker) const {
     const uint32_t begin = inBlock * blockSize;
@@ -54,9 +60,13 @@ struct TaskPool::Impl {
   // Claims and runs blocks of the live loop until none is left.
   void claim(uint32_t inWorker) {
     t_inHeldBlock = true;
-    for (uint32_t b; (b = next.value.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
-      runBlock(b, inWorker);
-      done.value.fetch_add(1, std::memory_order_release);
+    const uint32_t ranges = static_cast<uint32_t>(next.size());
+    for (uint32_t k = 0; k < ranges; ++k) {
+      const uint32_t r = (inWorker + k) % ranges;
+      for (uint32_t b; (b = next[r].value.fetch_add(1, std::memory_order_relaxed)) < rangeEnd[r];) {
+        runBlock(b, inWorker);
+        done.value.fetch_add(1, std::memory_order_release);
+      }
     }
     t_inHeldBlock = false;
   }
@@ -77,9 +87,9 @@ struct TaskPool::Impl {
   }
 };
 
-TaskPool::Hold::Hold(const TaskPool& inPool) : m_pool(nullptr) {
+TaskPool::Hold::Hold(const TaskPool& inPool, bool inEnable) : m_pool(nullptr) {
   Impl& impl = *inPool.m_impl;
-  if (inPool.m_threadCount <= 1 || impl.holding.load(std::memory_order_relaxed)) return;
+  if (!inEnable || inPool.m_threadCount <= 1 || impl.holding.load(std::memory_order_relaxed)) return;
   m_pool = &inPool;
   impl.holding.store(true, std::memory_order_release);
   impl.arena.execute([&] {
@@ -99,6 +109,8 @@ TaskPool::TaskPool(int inThreadCount) {
   const int hardware = std::max(1, tbb::info::default_concurrency());
   m_threadCount = inThreadCount <= 0 ? hardware : inThreadCount;
   m_impl = std::make_unique<Impl>(m_threadCount);
+  m_impl->next = std::vector<PaddedCounter>(static_cast<std::size_t>(m_threadCount));
+  m_impl->rangeEnd.assign(static_cast<std::size_t>(m_threadCount), 0);
 }
 
 TaskPool::~TaskPool() = default;
@@ -120,7 +132,11 @@ void TaskPool::parallelFor(uint32_t inCount, uint32_t inBlockSize, BlockFn inFn)
     impl.count = inCount;
     impl.blockSize = blockSize;
     impl.blocks = blocks;
-    impl.next.value.store(0, std::memory_order_relaxed);
+    const uint32_t ranges = static_cast<uint32_t>(impl.next.size());
+    for (uint32_t r = 0; r < ranges; ++r) {
+      impl.next[r].value.store(static_cast<uint32_t>(uint64_t(blocks) * r / ranges), std::memory_order_relaxed);
+      impl.rangeEnd[r] = static_cast<uint32_t>(uint64_t(blocks) * (r + 1) / ranges);
+    }
     impl.done.value.store(0, std::memory_order_relaxed);
     impl.live.store(true, std::memory_order_seq_cst);
     impl.seq.fetch_add(1, std::memory_order_seq_cst);

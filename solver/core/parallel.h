@@ -45,15 +45,20 @@ class TaskPool {
   /// microseconds on a VM, more than a pass over a few thousand particles gains from a second core.
   static constexpr uint32_t kSerialBelow = 8192;
 
+  /// Steps of fewer particles than this hold the team (World::step): below it a wake-up per loop
+  /// costs more than the loop; above it oneTBB's own split measured a few per cent faster.
+  static constexpr uint32_t kHoldBelow = 65536;
+
   /// Runs fn over [0, inCount) cut into blocks of inBlockSize (the last may be shorter); returns when all ran.
   /// Called from inside a block, it runs serially on that thread.
   void parallelFor(uint32_t inCount, uint32_t inBlockSize, BlockFn inFn) const;
 
   /// Keeps the workers spinning for this pool's loops from construction to destruction (see above).
   /// Hold one around a burst of short loops issued from one thread, such as a step; not nestable.
+  /// With inEnable false it does nothing (oneTBB's own split is as good once loops are long).
   class Hold {
    public:
-    explicit Hold(const TaskPool& inPool);
+    explicit Hold(const TaskPool& inPool, bool inEnable = true);
     ~Hold();
     Hold(const Hold&) = delete;
     Hold& operator=(const Hold&) = delete;
