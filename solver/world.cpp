@@ -47,6 +47,8 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
   }
   if (!errors.empty()) return errors;
 
+  // Moving bodies at their t = 0 pose, for blocks clear of walls.
+  w->poseBodies(0.0);
   // Fill the blocks: particles at min + (i + 1/2) s, so the first layer sits s/2 from a wall at min.
   const float s = f.spacing;
   const float mass = f.restDensity * s * s * s;
@@ -61,20 +63,41 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
       return Errors{"scene: a block holds " + std::to_string(total) +
                     " particles (limit 50 000 000); raise fluid.spacing or shrink the block"};
     }
-    uint32_t first = w->m_store.append(static_cast<uint32_t>(total));
-    ParticleStore& st = w->m_store;
+    // A cylinder keeps the lattice points inside the ellipse inscribed in the box's x-y extent; a block
+    // clear of walls drops those closer than s/2 to a collider, as an emitter does (a fill that follows
+    // a curved vessel: a cylinder wider than the pot's foot, clipped by the pot's wall).
+    const Vec3 centre = (b.min + b.max) * 0.5f, half = (b.max - b.min) * 0.5f;
+    const auto keep = [&](const Vec3& inP) {
+      if (b.cylinder) {
+        const float u = (inP.x - centre.x) / half.x, v = (inP.y - centre.y) / half.y;
+        if (u * u + v * v > 1.0f) return false;
+      }
+      if (b.clearOfWalls)
+        for (const Primitive& prim : w->m_prims)
+          if (prim.distanceOnly(inP.x, inP.y, inP.z) < 0.5f * s) return false;
+      return true;
+    };
+    std::vector<Vec3> points;
+    if (!b.cylinder && !b.clearOfWalls) points.reserve(total);
     for (uint32_t k = 0; k < nz; ++k)
       for (uint32_t j = 0; j < ny; ++j)
-        for (uint32_t i = 0; i < nx; ++i, ++first) {
-          st.floats(ParticleStore::kPosX)[first] = b.min.x + (float(i) + 0.5f) * s;
-          st.floats(ParticleStore::kPosY)[first] = b.min.y + (float(j) + 0.5f) * s;
-          st.floats(ParticleStore::kPosZ)[first] = b.min.z + (float(k) + 0.5f) * s;
-          st.floats(ParticleStore::kVelX)[first] = b.velocity.x;
-          st.floats(ParticleStore::kVelY)[first] = b.velocity.y;
-          st.floats(ParticleStore::kVelZ)[first] = b.velocity.z;
-          st.floats(ParticleStore::kMass)[first] = mass;
-          st.uints(ParticleStore::kId)[first] = first;
+        for (uint32_t i = 0; i < nx; ++i) {
+          const Vec3 q{b.min.x + (float(i) + 0.5f) * s, b.min.y + (float(j) + 0.5f) * s, b.min.z + (float(k) + 0.5f) * s};
+          if (keep(q)) points.push_back(q);
         }
+    uint32_t first = w->m_store.append(static_cast<uint32_t>(points.size()));
+    ParticleStore& st = w->m_store;
+    for (const Vec3& q : points) {
+      st.floats(ParticleStore::kPosX)[first] = q.x;
+      st.floats(ParticleStore::kPosY)[first] = q.y;
+      st.floats(ParticleStore::kPosZ)[first] = q.z;
+      st.floats(ParticleStore::kVelX)[first] = b.velocity.x;
+      st.floats(ParticleStore::kVelY)[first] = b.velocity.y;
+      st.floats(ParticleStore::kVelZ)[first] = b.velocity.z;
+      st.floats(ParticleStore::kMass)[first] = mass;
+      st.uints(ParticleStore::kId)[first] = first;
+      ++first;
+    }
     topZ = std::max(topZ, b.max.z);
     lowZ = std::min(lowZ, b.min.z);
     maxV = std::max(maxV, length(b.velocity));

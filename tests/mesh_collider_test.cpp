@@ -104,6 +104,42 @@ TEST(Tableware, CupIsWatertightAndTeapotShellFacesOutward) {
   EXPECT_NEAR(hi.z, 0.125f, 0.003f) << "pot height for 0.8 l [m]";
 }
 
+// The filled pot's mesh (teapot_open.stl) is the same pot with the body opened into the spout: along the
+// spout's axis from inside the body out into the spout, no wall of it comes within 2 mm, while the closed
+// pot's body wall crosses that path. Its body still faces outward.
+TEST(Tableware, OpenPotLetsTeaFromTheBodyIntoTheSpout) {
+  MeshSdf::Params params;
+  params.cellSize = 0.001f;
+  params.band = 0.004f;
+  params.thickness = 0.0f;  // the surface itself: the distance is to the nearest triangle
+  const IndexedMesh closed = loadMesh(SPH_SCENES_DIR "/meshes/teapot.stl");
+  const IndexedMesh open = loadMesh(SPH_SCENES_DIR "/meshes/teapot_open.stl");
+  ASSERT_GT(open.positions.size(), closed.positions.size()) << "generated at twice the density";
+  auto closedSdf = MeshSdf::build(closed, params);
+  auto openSdf = MeshSdf::build(open, params);
+  ASSERT_TRUE(closedSdf.ok() && openSdf.ok());
+  float closedMin = 1.0f, openMin = 1.0f;
+  // The junction: the spout's base ring spans z 24-57 mm at x = 52 mm; the body wall is at r ~ 61 mm.
+  for (float x = 0.050f; x <= 0.070f; x += 0.0005f) {
+    Vec3 n;
+    closedMin = std::min(closedMin, closedSdf.value()->distance({x, 0.0f, 0.040f}, n));
+    openMin = std::min(openMin, openSdf.value()->distance({x, 0.0f, 0.040f}, n));
+  }
+  EXPECT_LT(closedMin, 0.0007f) << "the closed pot's body wall crosses the spout's axis";
+  EXPECT_GT(openMin, 0.002f) << "the open pot leaves the way from the body into the spout free";
+  EXPECT_GT(signedVolume(open), 0.0);
+  int outward = 0, body = 0;
+  for (std::size_t i = 0; i < open.positions.size(); ++i) {
+    const Vec3 p = open.positions[i], nv = open.normals[i];
+    const float r = std::sqrt(p.x * p.x + p.y * p.y);
+    if (std::abs(p.y) < 0.5f * r || r < 0.02f || p.z < 0.01f || p.z > 0.085f) continue;
+    ++body;
+    outward += (p.x * nv.x + p.y * nv.y) > 0.0f ? 1 : 0;
+  }
+  ASSERT_GT(body, 100);
+  EXPECT_GT(outward, 0.99 * body) << outward << " of " << body << " body vertices face outward";
+}
+
 TEST(MeshCollider, FluidDroppedIntoTheTeacupStaysInIt) {
   SceneDesc scene = test::blockScene({-0.02f, -0.02f, 0.012f}, {0.02f, 0.02f, 0.042f}, 0.0025f);
   scene.solver.type = SolverType::Dfsph;

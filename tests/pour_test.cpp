@@ -1,6 +1,6 @@
 // The pour (scenes/pour.json): a tilting teapot with a spout emitter pours into the teacup. Nothing is
 // lost (particles = emitted), nothing ends a step inside a wall, and the tea is in the cup, in flight or
-// spilled on the table, with the spill counted.
+// spilled on the table, with the spill counted. The filled variant pours by the tilt alone.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -48,6 +48,45 @@ TEST(PourHeavy, TeaLeavesTheSpoutAndFillsTheCup) {
   EXPECT_GT(s.size(), 1000u) << "the spout must have poured";
   EXPECT_GT(cup, 0.8 * s.size()) << cup << " in the cup, " << flight << " in flight, " << spilled << " spilled";
   EXPECT_LT(spilled, 0.02 * s.size()) << spilled << " spilled on the table";
+}
+
+// The slower, finer variant (scenes/pour_filled.json): the pot starts full and no emitter runs; the tilt
+// alone must bring the tea through the opened spout into the cup. Over the first 3 s (the pour starts
+// near 2.5 s, at ~38 degrees): nothing is lost, nothing ends a frame inside a wall, tea has reached the
+// cup and at most a tenth of that is on the table (droplets flung from the narrow spout tip).
+TEST(PourHeavy, FilledPotPoursThroughTheSpoutByTiltAlone) {
+  auto scene = loadScene(SPH_SCENES_DIR "/pour_filled.json");
+  ASSERT_TRUE(scene.ok()) << scene.message();
+  ASSERT_TRUE(scene.value().emitters.empty());
+  auto w = test::make(scene.value());
+  ASSERT_TRUE(w);
+  const uint32_t n = w->particles().size();
+  ASSERT_GT(n, 30000u) << "the pot holds ~330 ml at 2 mm";
+  const float r = 0.5f * scene.value().fluid.spacing;
+  for (int frame = 1; frame <= 30; ++frame) {
+    const StepStatus st = w->advanceTo(frame * 0.1);
+    ASSERT_EQ(st.flags & kNonFinite, 0u);
+    const ParticleStore& s = w->particles();
+    ASSERT_EQ(s.size(), n) << "particles lost or created";
+    for (uint32_t i = 0; i < s.size(); ++i)
+      for (const Primitive& p : w->primitives()) {
+        Vec3 nrm;
+        ASSERT_GE(p.distance(s.floats(ParticleStore::kPosX)[i], s.floats(ParticleStore::kPosY)[i],
+                             s.floats(ParticleStore::kPosZ)[i], nrm),
+                  r * (1.0f - 1e-3f))
+            << "particle " << i << " inside collider " << (&p - w->primitives().data()) << " at frame " << frame;
+      }
+  }
+  const ParticleStore& s = w->particles();
+  uint32_t cup = 0, table = 0;
+  for (uint32_t i = 0; i < s.size(); ++i) {
+    const float x = s.floats(ParticleStore::kPosX)[i], y = s.floats(ParticleStore::kPosY)[i],
+                z = s.floats(ParticleStore::kPosZ)[i];
+    if (std::sqrt(x * x + y * y) < 0.038f && z > 0.006f && z < 0.0615f) ++cup;
+    else if (z < 0.01f) ++table;
+  }
+  EXPECT_GT(cup, 100u) << "the tilt must have poured tea through the spout into the cup";
+  EXPECT_LE(table, cup / 10) << table << " particles on the table, " << cup << " in the cup";
 }
 
 }  // namespace

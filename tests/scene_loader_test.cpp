@@ -85,6 +85,47 @@ TEST(SceneLoader, EveryBadFixtureFailsWithItsMessages) {
   }
 }
 
+// A cylinder block keeps the lattice points inside the ellipse inscribed in its box; clear of walls, it
+// also drops those within s/2 of a collider (here a sphere standing in the block, and the box's floor).
+TEST(SceneLoader, CylinderBlockClearOfWallsFollowsTheWalls) {
+  const char* kJson = R"({ "duration": 0.1, "fluid": { "spacing": 0.01 },
+    "colliders": [ { "type": "sphere", "center": [0, 0, 0.1], "radius": 0.05 },
+                   { "type": "plane", "point": [0, 0, 0.004], "normal": [0, 0, 1] } ],
+    "blocks": [ { "min": [-0.1, -0.2, 0], "max": [0.1, 0.2, 0.2], "shape": "cylinder", "clear_of_walls": true },
+                { "min": [0.3, 0, 0], "max": [0.4, 0.1, 0.1], "shape": "cylinder" } ] })";
+  const std::string path = ::testing::TempDir() + "/cylinder_block.json";
+  std::ofstream(path) << kJson;
+  auto scene = loadScene(path);
+  ASSERT_TRUE(scene.ok()) << scene.message();
+  auto world = World::create(scene.value(), 1);
+  ASSERT_TRUE(world.ok()) << world.message();
+  const ParticleStore& st = world.value()->particles();
+  uint32_t first = 0, second = 0;
+  for (uint32_t i = 0; i < st.size(); ++i) {
+    const float x = st.floats(ParticleStore::kPosX)[i], y = st.floats(ParticleStore::kPosY)[i],
+                z = st.floats(ParticleStore::kPosZ)[i];
+    if (x < 0.2f) {
+      ++first;
+      EXPECT_LE((x / 0.1f) * (x / 0.1f) + (y / 0.2f) * (y / 0.2f), 1.0f) << "outside the cylinder";
+      for (const Primitive& p : world.value()->primitives()) {
+        Vec3 n;
+        EXPECT_GE(p.distance(x, y, z, n), 0.005f - 1e-6f) << "closer than s/2 to a wall at " << x << " " << y << " " << z;
+      }
+    } else {
+      ++second;
+      const float u = (x - 0.35f) / 0.05f, v = (y - 0.05f) / 0.05f;
+      EXPECT_LE(u * u + v * v, 1.0f);
+    }
+  }
+  // Lattice 20 x 40 x 20 = 16 000; the ellipse keeps ~pi/4 of it, the sphere (~52 points) and the
+  // floor's first layer (z = 0.005 < 0.004 + s/2: 1/20 of it) go.
+  EXPECT_GT(first, 0.70 * 16000 * 0.785);
+  EXPECT_LT(first, 0.95 * 16000 * 0.785);
+  // No walls are consulted for the plain cylinder: 10 x 10 x 10 lattice, ~pi/4 kept.
+  EXPECT_GT(second, 700u);
+  EXPECT_LT(second, 860u);
+}
+
 TEST(SceneLoader, AllProblemsAreReportedAtOnce) {
   auto scene = loadScene(kData + "/bad_many.json");
   ASSERT_FALSE(scene.ok());

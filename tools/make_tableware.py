@@ -9,6 +9,9 @@ teapot.stl  Newell's teapot (teapot.bpt, 32 bicubic Bezier patches) tessellated 
             the real pot's proportions (README of the data); scaled so that the body holds 0.8 litre up
             to the spout opening; bottom at z = 0, body axis at x = y = 0. An open shell (the spout and
             handle pierce the body, the lid sits loose): the solver treats it as a wall of a thickness.
+teapot_open.stl  the same pot at twice the density with the body opened into the spout (the body's
+            triangles inside the spout and the spout's inside the body cut), for the filled pot that
+            pours by tilting alone.
 teacup.stl  a cup for ~200 ml as one closed surface of revolution (outer wall, rounded rim, inner wall,
             inner floor, foot ring) with a wall of 3 mm, plus a closed ring handle (a separate closed
             component). Watertight: every edge is shared by exactly two triangles.
@@ -101,7 +104,76 @@ def ray_hits(origin, d, tris, verts):
     return hits
 
 
-def teapot(bpt, steps, litres):
+BODY_PATCHES = range(4, 12)
+SPOUT_PATCHES = (16, 17)
+
+
+def point_in_polygon(px, py, poly):
+    inside = False
+    for (ax, ay), (bx, by) in zip(poly, poly[1:] + poly[:1]):
+        if (ay > py) != (by > py) and px < ax + (py - ay) * (bx - ax) / (by - ay):
+            inside = not inside
+    return inside
+
+
+def cut_spout_hole(patches, verts, per_patch):
+    """Opens the body where the spout joins it, in Newell's units (before the stretch): the spout's
+    triangles inside the body and the body's triangles inside the spout go. Only triangles wholly
+    inside are cut, so what is left overlaps by up to one triangle and leaves no gap to leak through."""
+    # The body is a surface of revolution: its radius as a function of height, interpolated between
+    # dense samples of its profile (every sample's distance from the axis, sorted by height).
+    prof = sorted((z, math.hypot(x, y)) for k in BODY_PATCHES for i in range(81)
+                  for x, y, z in [eval_patch(patches[k], i / 80, 0.0), eval_patch(patches[k], 0.0, i / 80)])
+
+    def body_radius(z):
+        for (za, ra), (zb, rb) in zip(prof, prof[1:]):
+            if za <= z <= zb and zb - za > 1e-9:
+                return ra + (rb - ra) * (z - za) / (zb - za)
+        return 0.0
+
+    # The spout's cross-sections near the body: rings along the parameter in which x grows, each as its
+    # mean x and its outline in the (y, z) plane (the rings there stand upright, across the x axis).
+    p16 = patches[SPOUT_PATCHES[0]]
+    along_u = abs(eval_patch(p16, 1, 0.5)[0] - eval_patch(p16, 0, 0.5)[0]) > abs(
+        eval_patch(p16, 0.5, 1)[0] - eval_patch(p16, 0.5, 0)[0])
+    rings = []
+    for i in range(31):
+        t = 0.3 * i / 30  # the first 30 % of the spout's length reaches well outside the body
+        pts = []
+        for k in SPOUT_PATCHES:
+            half = [eval_patch(patches[k], t, c / 24) if along_u else eval_patch(patches[k], c / 24, t)
+                    for c in range(25)]
+            pts += half if not pts else list(reversed(half)) if dist2(half[0], pts[-1]) > dist2(half[-1], pts[-1]) else half
+        mean_x = sum(q[0] for q in pts) / len(pts)
+        rings.append((mean_x, [(q[1], q[2]) for q in pts]))
+
+    def inside_spout(p):
+        if p[0] < rings[0][0] - 0.05:
+            return False
+        mx, poly = min(rings, key=lambda r: abs(r[0] - p[0]))
+        return abs(mx - p[0]) < 0.1 and point_in_polygon(p[1], p[2], poly)
+
+    out, cut_body, cut_spout = [], 0, 0
+    for k, tris in enumerate(per_patch):
+        kept = []
+        for t in tris:
+            ps = [verts[v] for v in t]
+            if k in BODY_PATCHES and all(q[0] > 0 and inside_spout(q) for q in ps):
+                cut_body += 1
+            elif k in SPOUT_PATCHES and all(math.hypot(q[0], q[1]) < body_radius(q[2]) - 1e-3 for q in ps):
+                cut_spout += 1
+            else:
+                kept.append(t)
+        out.append(kept)
+    print(f"teapot spout hole: {cut_body} body triangles and {cut_spout} spout triangles cut")
+    return out
+
+
+def dist2(a, b):
+    return (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 + (a[2] - b[2]) ** 2
+
+
+def teapot(bpt, steps, litres, open_spout=False):
     patches = read_bpt(bpt)
     weld = Welder(1e-5)
     per_patch = []
@@ -132,7 +204,10 @@ def teapot(bpt, steps, litres):
             cen = ((a[0] + b[0] + c[0]) / 3, (a[1] + b[1] + c[1]) / 3, (a[2] + b[2] + c[2]) / 3)
             o = (cen[0] + 1e-4 * n[0], cen[1] + 1e-4 * n[1], cen[2] + 1e-4 * n[2])
             votes += 1 if ray_hits(o, n, all_tris, verts) % 2 == 0 else -1
-        oriented += tris if votes >= 0 else [(a, c, b) for a, b, c in tris]
+        oriented.append(tris if votes >= 0 else [(a, c, b) for a, b, c in tris])
+    if open_spout:
+        oriented = cut_spout_hole(patches, verts, oriented)
+    oriented = [t for tris in oriented for t in tris]
     # Real proportions, then scale so the body holds `litres` up to the spout opening (z = 2.4 before the
     # stretch): the body is a surface of revolution, V = int pi r(z)^2 dz, r from the body patches.
     verts = [(x, y, 1.3 * z) for x, y, z in verts]
@@ -264,6 +339,11 @@ def main():
     write_stl(os.path.join(args.out, "teapot.stl"), v, t, f"teapour teapot {args.litres} l, Newell x{scale:.5f}")
     print(f"teapot.stl: {len(t)} triangles, {len(v)} vertices, scale {scale:.5f} m per Newell unit, "
           f"height {max(p[2] for p in v):.3f} m, spout opening near x = {3.0 * scale:.3f} m, z = {2.4 * 1.3 * scale:.3f} m")
+    # The filled pot's mesh: the same pot, finer, with the body opened into the spout.
+    v, t, scale = teapot(args.bpt, 2 * args.steps, args.litres, open_spout=True)
+    write_stl(os.path.join(args.out, "teapot_open.stl"), v, t,
+              f"teapour teapot {args.litres} l, spout open, Newell x{scale:.5f}")
+    print(f"teapot_open.stl: {len(t)} triangles, {len(v)} vertices")
     v, t, vol = teacup()
     write_stl(os.path.join(args.out, "teacup.stl"), v, t, "teapour teacup")
     print(f"teacup.stl: {len(t)} triangles, inside volume to the rim {vol * 1e6:.0f} ml")

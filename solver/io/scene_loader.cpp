@@ -207,10 +207,12 @@ void readBlocks(Reader& ioR, const Json& inJ, float inSpacing, std::vector<Block
   for (std::size_t k = 0; k < inJ.size(); ++k) {
     const std::string p = "/blocks/" + std::to_string(k);
     BlockDesc b;
-    if (!ioR.object(inJ[k], p, {"min", "max", "velocity"})) continue;
+    if (!ioR.object(inJ[k], p, {"min", "max", "velocity", "shape", "clear_of_walls"})) continue;
     ioR.vec3(inJ[k], "min", p, b.min, true);
     ioR.vec3(inJ[k], "max", p, b.max, true);
     ioR.vec3(inJ[k], "velocity", p, b.velocity, false, 1e3);
+    b.cylinder = ioR.choice(inJ[k], "shape", p, {"box", "cylinder"}, false) == 1;
+    ioR.boolean(inJ[k], "clear_of_walls", p, b.clearOfWalls);
     const Vec3 e = b.max - b.min;
     if (e.x < inSpacing || e.y < inSpacing || e.z < inSpacing) {
       ioR.error(p, "block is smaller than one particle spacing (" + fmt(inSpacing) +

@@ -45,8 +45,10 @@ struct SolverDesc {
 
 /// A box of fluid particles on a lattice.
 struct BlockDesc {
-  Vec3 min, max;   ///< corners [m]; particles at min + (i + 1/2) s
-  Vec3 velocity;   ///< initial velocity [m/s]
+  Vec3 min, max;              ///< corners [m]; particles at min + (i + 1/2) s
+  Vec3 velocity;              ///< initial velocity [m/s]
+  bool cylinder = false;      ///< only the upright (elliptic) cylinder inscribed in the box
+  bool clearOfWalls = false;  ///< skip lattice points closer than s/2 to a collider (or inside one)
 };
 
 /// Collider kinds.
