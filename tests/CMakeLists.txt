@@ -1,5 +1,6 @@
-# GoogleTest suite. Fast tests carry the label "fast"; heavier physics runs carry "heavy" and still run in
-# the default `ctest` (the whole suite), but `ctest -L fast` gives the quick loop.
+# GoogleTest suite. Fast tests carry the label "fast"; heavier physics runs carry "heavy" (the slowest "slow")
+# and still run in the default `ctest` (the whole suite), but `ctest -L fast` gives the quick
+# loop.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -25,8 +26,11 @@ add_executable(sph_tests
 target_link_libraries(sph_tests PRIVATE sph_solver GTest::gtest GTest::gtest_main)
 target_compile_definitions(sph_tests PRIVATE SPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              SPH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
-gtest_discover_tests(sph_tests TEST_FILTER "-*Heavy*" PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(sph_tests TEST_FILTER "-*Heavy*:*Slow*" PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(sph_tests TEST_FILTER "*Heavy*" TEST_SUFFIX ".heavy" PROPERTIES LABELS heavy DISCOVERY_TIMEOUT 60)
+# "Slow": minutes in Release (the 43 k-particle filled pour), so tools/test.sh runs them in the Release
+# pass only, not again under the sanitizers (which would take ten times as long).
+gtest_discover_tests(sph_tests TEST_FILTER "*Slow*" TEST_SUFFIX ".slow" PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
 
 # The command-line runner: help, bad flags and bad scenes give clear messages and exit status 2.
 add_test(NAME cli.help COMMAND teapour --help)

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The whole test suite, as CI runs it (.ci/run calls exactly this):
-#   1. install missing Debian packages   2. Release build + every test (ctest)
-#   3. ASan + UBSan build + every test   4. benchmark smoke: every benchmark for a few iterations,
-#                                           table printed, JSON kept in build/bench-smoke/
+#   1. install missing Debian packages
+#   2. Release build + every test (ctest)
+#   3. ASan + UBSan build + every test but the Release-only "slow" ones
+#   4. benchmark smoke: every benchmark for a few iterations, table printed, JSON kept in build/bench-smoke/
 # Exits non-zero if any stage fails; each stage's closing summary is printed. The GL tests render for real
 # on Mesa: headless ones through EGL, window ones under the Xvfb server that xvfb-run starts here.
 set -uo pipefail
@@ -24,7 +25,10 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPH_SANITIZE=addres
 # Leak checking is on for everything but the GL tests: Mesa unloads its driver (eglTerminate) before
 # LeakSanitizer's exit-time scan, so the driver's last allocations show up unattributable. The GL tests
 # still run under ASan and UBSan (every memory error is caught), only the exit-time leak scan is off.
-(cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j"$jobs" -LE gl) || status=1
+# The "slow" tests (minutes in Release) ran in the Release pass above; under the sanitizers they would
+# take ten times as long, so this pass runs everything else.
+echo "test: sanitizer pass runs every test but the Release-only slow ones: $(cd build && ctest -N -L slow | grep -c 'Test #') slow test(s)"
+(cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j"$jobs" -LE "gl|slow") || status=1
 (cd build-asan && ASAN_OPTIONS=detect_leaks=0 "${xvfb[@]}" ctest --output-on-failure -j"$jobs" -L gl) || status=1
 
 stage "benchmark smoke (a few iterations each; Mesa/2-core figures, not the PROFILING.md protocol)"
