@@ -77,6 +77,21 @@ TEST(MeshSdf, RefusesAGridThatIsFarTooLarge) {
   EXPECT_NE(sdf.message().find("too large"), std::string::npos) << sdf.message();
 }
 
+// The pot's body side wall (off the spout and handle, below the rim, above the bottom edge) faces away
+// from the pot's axis.
+void expectBodyFacesOutward(const IndexedMesh& inPot) {
+  int outward = 0, body = 0;
+  for (std::size_t i = 0; i < inPot.positions.size(); ++i) {
+    const Vec3 p = inPot.positions[i], n = inPot.normals[i];
+    const float r = std::sqrt(p.x * p.x + p.y * p.y);
+    if (std::abs(p.y) < 0.5f * r || r < 0.02f || p.z < 0.01f || p.z > 0.085f) continue;
+    ++body;
+    outward += (p.x * n.x + p.y * n.y) > 0.0f ? 1 : 0;
+  }
+  ASSERT_GT(body, 100);
+  EXPECT_GT(outward, 0.99 * body) << outward << " of " << body << " body vertices face outward";
+}
+
 TEST(Tableware, CupIsWatertightAndTeapotShellFacesOutward) {
   const IndexedMesh cup = loadMesh(SPH_SCENES_DIR "/meshes/teacup.stl");
   EXPECT_TRUE(isWatertight(cup)) << "the cup is generated closed";
@@ -87,18 +102,7 @@ TEST(Tableware, CupIsWatertightAndTeapotShellFacesOutward) {
   const IndexedMesh pot = loadMesh(SPH_SCENES_DIR "/meshes/teapot.stl");
   EXPECT_FALSE(isWatertight(pot)) << "Newell's patches are an open shell";
   EXPECT_GT(signedVolume(pot), 0.0);
-  // The body's side wall (off the spout and handle, below the rim, above the bottom edge) faces away from
-  // the pot's axis.
-  int outward = 0, body = 0;
-  for (std::size_t i = 0; i < pot.positions.size(); ++i) {
-    const Vec3 p = pot.positions[i], n = pot.normals[i];
-    const float r = std::sqrt(p.x * p.x + p.y * p.y);
-    if (std::abs(p.y) < 0.5f * r || r < 0.02f || p.z < 0.01f || p.z > 0.085f) continue;
-    ++body;
-    outward += (p.x * n.x + p.y * n.y) > 0.0f ? 1 : 0;
-  }
-  ASSERT_GT(body, 100);
-  EXPECT_GT(outward, 0.99 * body) << outward << " of " << body << " body vertices face outward";
+  expectBodyFacesOutward(pot);
   bounds(pot, lo, hi);
   EXPECT_NEAR(lo.z, 0.0f, 1e-4f);
   EXPECT_NEAR(hi.z, 0.125f, 0.003f) << "pot height for 0.8 l [m]";
@@ -128,16 +132,7 @@ TEST(Tableware, OpenPotLetsTeaFromTheBodyIntoTheSpout) {
   EXPECT_LT(closedMin, 0.0007f) << "the closed pot's body wall crosses the spout's axis";
   EXPECT_GT(openMin, 0.002f) << "the open pot leaves the way from the body into the spout free";
   EXPECT_GT(signedVolume(open), 0.0);
-  int outward = 0, body = 0;
-  for (std::size_t i = 0; i < open.positions.size(); ++i) {
-    const Vec3 p = open.positions[i], nv = open.normals[i];
-    const float r = std::sqrt(p.x * p.x + p.y * p.y);
-    if (std::abs(p.y) < 0.5f * r || r < 0.02f || p.z < 0.01f || p.z > 0.085f) continue;
-    ++body;
-    outward += (p.x * nv.x + p.y * nv.y) > 0.0f ? 1 : 0;
-  }
-  ASSERT_GT(body, 100);
-  EXPECT_GT(outward, 0.99 * body) << outward << " of " << body << " body vertices face outward";
+  expectBodyFacesOutward(open);
 }
 
 TEST(MeshCollider, FluidDroppedIntoTheTeacupStaysInIt) {
