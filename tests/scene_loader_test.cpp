@@ -126,6 +126,21 @@ TEST(SceneLoader, CylinderBlockClearOfWallsFollowsTheWalls) {
   EXPECT_LT(second, 860u);
 }
 
+// A bound derived from a float setting accepts the value it prints as: thickness 0.001 is half of the
+// spacing 0.002 (0.00100000005 once the float spacing is widened), 0.0009 is not.
+TEST(SceneLoader, BoundFromAFloatSettingAcceptsItsPrintedValue) {
+  const std::string stl = kData + "/stl/good_cube_binary.stl";
+  for (const auto& [thickness, ok] : {std::pair{"0.001", true}, std::pair{"0.0009", false}}) {
+    const std::string json = std::string(R"({ "duration": 0.1, "fluid": { "spacing": 0.002 },
+      "colliders": [ { "type": "mesh", "file": ")") + stl + R"(", "thickness": )" + thickness + R"( } ],
+      "blocks": [ { "min": [2, 2, 2], "max": [2.01, 2.01, 2.01] } ] })";
+    const std::string path = ::testing::TempDir() + "/thickness_bound.json";
+    std::ofstream(path) << json;
+    auto scene = loadScene(path);
+    EXPECT_EQ(scene.ok(), ok) << thickness << ": " << (scene.ok() ? std::string("loaded") : scene.message());
+  }
+}
+
 TEST(SceneLoader, AllProblemsAreReportedAtOnce) {
   auto scene = loadScene(kData + "/bad_many.json");
   ASSERT_FALSE(scene.ok());

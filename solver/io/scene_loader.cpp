@@ -71,7 +71,9 @@ class Reader {
       return;
     }
     const double d = v.get<double>();
-    if (!std::isfinite(d) || d < inLo || d > inHi) {
+    // Bounds derived from float settings (half of a 0.002 spacing is 0.00100000005 in double) must not
+    // reject the number they print as: a relative slack of 1e-6.
+    if (!std::isfinite(d) || d < inLo - 1e-6 * std::abs(inLo) || d > inHi + 1e-6 * std::abs(inHi)) {
       error(path, "expected a number in [" + fmt(inLo) + ", " + fmt(inHi) + "], found " + fmt(d) +
                       (inHint ? std::string(" (") + inHint + ")" : ""));
       return;
