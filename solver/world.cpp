@@ -78,7 +78,7 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
       return true;
     };
     std::vector<Vec3> points;
-    if (!b.cylinder && !b.clearOfWalls) points.reserve(total);
+    points.reserve(total);
     for (uint32_t k = 0; k < nz; ++k)
       for (uint32_t j = 0; j < ny; ++j)
         for (uint32_t i = 0; i < nx; ++i) {
@@ -123,7 +123,6 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
       return Errors{"scene: /emitters/" + std::to_string(k) + "/collider: no collider " + std::to_string(e.collider)};
     w->m_emitters.emplace_back(e, f.spacing, f.restDensity);
   }
-  w->poseBodies(0.0);
   if (inScene.solver.type == SolverType::Dfsph) {
     // A full neighbourhood: the particles of a cubic lattice within h, (4/3) pi (h / s)^3.
     const float expected = 4.18879f * f.supportFactor * f.supportFactor * f.supportFactor;

@@ -1,6 +1,5 @@
-# GoogleTest suite. Fast tests carry the label "fast"; heavier physics runs carry "heavy" (the slowest "slow")
-# and still run in the default `ctest` (the whole suite), but `ctest -L fast` gives the quick
-# loop.
+# GoogleTest suite. Fast tests carry the label "fast"; heavier physics runs carry "heavy" (the slowest
+# "slow") and still run in the default `ctest` (the whole suite), but `ctest -L fast` gives the quick loop.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 

@@ -33,7 +33,8 @@ struct alignas(64) PaddedCounter {
 }  // namespace
 
 struct TaskPool::Impl {
-  explicit Impl(int inThreads) : arena(inThreads) {}
+  explicit Impl(int inThreads)
+      : arena(inThreads), next(static_cast<std::size_t>(inThreads)), rangeEnd(static_cast<std::size_t>(inThreads), 0) {}
   mutable tbb::task_arena arena;
 
   // The held team (parallel.h). The caller publishes a loop by filling the fields below, then raising
@@ -45,7 +46,7 @@ struct TaskPool::Impl {
   alignas(64) std::atomic<uint32_t> seq{0};
   std::atomic<bool> live{false};
   const BlockFn* fn = nullptr;
-  uint32_t count = 0, blockSize = 1, blocks = 0;
+  uint32_t count = 0, blockSize = 1;
   // The blocks are cut into one contiguous range per thread; each thread starts on its own range and
   // then helps with the others'. Contiguous ranges keep each thread's neighbour reads near the last
   // block's (handing out blocks round-robin made the 1M-particle pass 16 % slower than oneTBB's split).
@@ -109,8 +110,6 @@ TaskPool::TaskPool(int inThreadCount) {
   const int hardware = std::max(1, tbb::info::default_concurrency());
   m_threadCount = inThreadCount <= 0 ? hardware : inThreadCount;
   m_impl = std::make_unique<Impl>(m_threadCount);
-  m_impl->next = std::vector<PaddedCounter>(static_cast<std::size_t>(m_threadCount));
-  m_impl->rangeEnd.assign(static_cast<std::size_t>(m_threadCount), 0);
 }
 
 TaskPool::~TaskPool() = default;
@@ -131,7 +130,6 @@ void TaskPool::parallelFor(uint32_t inCount, uint32_t inBlockSize, BlockFn inFn)
     impl.fn = &inFn;
     impl.count = inCount;
     impl.blockSize = blockSize;
-    impl.blocks = blocks;
     const uint32_t ranges = static_cast<uint32_t>(impl.next.size());
     for (uint32_t r = 0; r < ranges; ++r) {
       impl.next[r].value.store(static_cast<uint32_t>(uint64_t(blocks) * r / ranges), std::memory_order_relaxed);

@@ -10,8 +10,9 @@
 // between them, and waking it again costs more than a loop over a few thousand particles gains (the
 // 6 000-particle pour ran slower on two threads than on one). While a Hold lives, the pool's workers
 // stay inside one oneTBB task each and spin on the pool's next loop, so a loop costs two cache-line
-// hand-offs instead of a wake-up. Blocks are claimed from a shared counter by whoever is there, the
-// caller included, so a worker that never arrives costs time, never progress. Same blocks, same results.
+// hand-offs instead of a wake-up. Each thread, the caller included, claims blocks from its own contiguous
+// range and then from the others', so a worker that never arrives costs time, never progress. Same
+// blocks, same results.
 #pragma once
 
 #include <cstdint>
