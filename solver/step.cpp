@@ -121,7 +121,14 @@ float World::chooseTimeStep(float inMaxDt, StepStatus& ioStatus) {
     for (const auto& e : m_effects) stable = std::min(stable, e->maxTimeStep(m_h));
     ioStatus.stableDt = stable;
     if (s.maxTimeStep > stable) ioStatus.flags |= kDtCapped;
-    return std::max(std::min({stable, s.maxTimeStep, inMaxDt}), std::min(s.minTimeStep, inMaxDt));
+    float dt = std::max(std::min({stable, s.maxTimeStep, inMaxDt}), std::min(s.minTimeStep, inMaxDt));
+    // No sliver before a frame time: when the step would leave less than half of itself to go, take half
+    // of what remains now instead (both halves are shorter than dt, so still stable). The density solve
+    // removes the whole remaining compression within its step, so a sliver turns a 1 % compression into
+    // metres per second: a 10 us step left by a stable step 10 us short of the frame flung a particle
+    // out of the cup at 10 m/s, and it then held every step at 0.2 ms for 2 s of the pour (measured).
+    if (inMaxDt > dt && inMaxDt - dt < 0.5f * dt) dt = 0.5f * inMaxDt;
+    return dt;
   }
   // Monaghan 1992 / Becker & Teschner 2007 eq. (9): acoustic CFL and the force criterion. The sound speed
   // is the Tait EOS's local one at the most compressed particle, c = c0 (rho / rho0)^((gamma - 1) / 2):

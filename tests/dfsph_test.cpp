@@ -67,6 +67,31 @@ TEST(Dfsph, DivergenceErrorStaysBoundedDuringADamBreak) {
   expectSane(*w, n, budget);
 }
 
+TEST(Dfsph, AStepShortOfTheRequestLeavesNoSliver) {
+  // Ask each step for a little more than the stable step, as a frame time does: a step cut to the
+  // stable length would leave a sliver of the request, in which the density solve would remove the
+  // remaining compression at metres per second. The step must either land or leave at least half of
+  // itself, and never exceed the stable step.
+  SceneDesc scene = test::damBreak(0.04f);
+  scene.solver.type = SolverType::Dfsph;
+  auto w = make(scene);
+  const uint32_t n = w->particles().size();
+  const double budget = energyBudget(*w, 0.0f);
+  float stable = w->step(1.0f).stableDt;
+  int split = 0;
+  for (int k = 0; k < 100; ++k) {
+    const float request = 1.1f * std::min(stable, scene.solver.maxTimeStep);
+    const StepStatus st = w->step(request);
+    const float rest = request - st.dt;
+    EXPECT_LE(st.dt, st.stableDt * (1.0f + 1e-6f)) << "step " << k;
+    EXPECT_TRUE(rest <= 1e-9f || rest >= 0.5f * st.dt * (1.0f - 1e-5f)) << "step " << k << ": " << rest << " left after " << st.dt;
+    split += rest >= 0.4f * request ? 1 : 0;
+    stable = st.stableDt;
+  }
+  EXPECT_GT(split, 50) << "most requests are 10 % over the stable step, so most steps take half of them";
+  expectSane(*w, n, budget);
+}
+
 TEST(Dfsph, PairListsGiveTheCellWalksResult) {
   // The iterations over the density pass's pair lists sum the same terms as walking the cells, in another
   // order. One step of a dam break agrees to float rounding (measured: 1e-7 relative in the density
