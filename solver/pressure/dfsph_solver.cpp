@@ -81,13 +81,16 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     if (!takesPart(inI)) return 0.0f;
     return inDivergence ? dt * inDrho : v.rho[inI] - rho0 + dt * inDrho;
   };
-  // P, the pressure of this solve (p / rho^2), starts from kWarmStart of the last step's (B&K 2017
-  // sec. 4.3; see dfsph_solver.h for why 0.85). Across a change of step the last P is scaled by
-  // min(1, (dt_last / dt)^k), k = 2 (density) or 1 (divergence): the part of P that removes a compression
-  // scales so (SPlisHSPlasH stores P dt^k), but that scaling would raise P when the step shrinks, which is
-  // exactly when an impact is under way. Measured on dam breaks: P alone let a short step (landing on a
-  // frame time) hand the next, longer step its pressure in full (17 J gained in 40 ms, particles at
-  // 24 m/s); P dt^2 alone flung fluid over the tank's 1.2 m walls when the step shrank at impact.
+  // P, the pressure of this solve (p / rho^2). Warm start (B&K 2017 sec. 4.3, as SPlisHSPlasH applies
+  // it): particles that the current velocities compress start from half their last pressure, the rest
+  // from zero. The half, and the restriction to compressed particles, let pressure that is no longer
+  // needed decay; the iterations below only add pressure, so without them it would only ever grow.
+  // Across a change of step the last P is scaled by min(1, (dt_last / dt)^k), k = 2 (density) or 1
+  // (divergence): the part of P that removes a compression scales so (SPlisHSPlasH stores P dt^k), but
+  // that scaling would raise P when the step shrinks, which is exactly when an impact is under way.
+  // Measured on dam breaks: P alone let a short step (landing on a frame time) hand the next, longer
+  // step its pressure in full (17 J gained in 40 ms, particles at 24 m/s); P dt^2 alone flung fluid over
+  // the tank's 1.2 m walls when the step shrank at impact. The capped scale does neither.
   float& lastDt = inDivergence ? m_lastDivergenceDt : m_lastDensityDt;
   const float ratio = lastDt > 0.0f ? std::min(1.0f, lastDt / dt) : 0.0f;
   const float warmScale = inDivergence ? ratio : ratio * ratio;
@@ -106,9 +109,10 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     else dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, dt, inP, v);
   };
   if (warm) {
-    const float scale = kWarmStart * warmScale;
-    inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-      for (uint32_t i = inBegin; i < inEnd; ++i) pressure[i] = delta[i] = scale * stored[i];
+    densityChange([&](uint32_t inI, float inDrho) {
+      const float last = stored[inI] * warmScale;
+      pressure[inI] = sourceOf(inI, inDrho) > 0.0f ? 0.5f * last : 0.0f;
+      delta[inI] = pressure[inI];
     });
     pressureVelocity(delta);
   }
@@ -124,14 +128,12 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   SolveReport report;
   for (;;) {
     std::fill(blockError.begin(), blockError.end(), BlockSum{});
-    // Each particle's increment is its remaining compression over its factor (B&K 2017 eq. 11). Where the
-    // fluid is expanded, pressure it no longer needs is taken back at kRelaxDown of that rate, never below
-    // zero (the clamp P >= 0 that keeps a free surface free). The error counts compression only.
+    // Each particle's increment is its remaining compression over its factor (B&K 2017 eq. 11);
+    // an expanded particle adds nothing (the clamp rho* >= rho0 that keeps a free surface free).
     auto source = [&](uint32_t inI, float inDrho) {
-      const float s = sourceOf(inI, inDrho);
-      const float rate = s > 0.0f ? 1.0f : kRelaxDown;
-      delta[inI] = std::max(pressure[inI] + rate * s * alpha[inI] * invDt2, 0.0f) - pressure[inI];
-      blockError[inI / kListBlock].value += std::max(s, 0.0f);
+      const float sPos = std::max(sourceOf(inI, inDrho), 0.0f);
+      delta[inI] = sPos * alpha[inI] * invDt2;
+      blockError[inI / kListBlock].value += sPos;
     };
     densityChange(source);
     double sum = 0;

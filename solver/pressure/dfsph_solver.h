@@ -7,23 +7,15 @@
 //   solveDensity       Jacobi iterations on rho* = rho + dt D rho / Dt = rho0 until the mean compression
 //                      (rho* - rho0) / rho0 <= eta (B&K 2017 sec. 4.1), at least two iterations
 //
-// Each iteration adds pressure where the fluid is still compressed at the full Jacobi rate (B&K's
-// increments, omega = 1) and takes pressure back where it is expanded at only kRelaxDown of that rate, never
-// below zero (a projected Jacobi: P >= 0, as IISPH, Ihmsen et al. 2014 sec. 3.2, clamps its pressures).
-// Unrelaxed signed increments diverge (a 20-layer tank at omega = 1 and even 0.7); with only additions a
-// solve can never drop a stale pressure, so the warm start had to be halved. Both solves keep their
-// pressure per particle (persistent columns, so the sort moves them) and start the next step from
-// kWarmStart of it: the warm start of B&K 2017 sec. 4.3. A scene that uses WCSPH never creates this
-// solver, so it pays neither its columns nor its passes.
-//
-// The two constants, measured together (the pour before this change: 34 852 density iterations in 6 534 steps
-// with additions only and a half warm start; DFSPH dam break and still tank at 1.25-1.5 cm with steps up
-// to 10 ms, cfl 0.6):
-//   kWarmStart 0.85, kRelaxDown 0.25   pour 17 435 iterations in 6 428 steps; tank and dam break calm
-//   kWarmStart 0.9                     pour 15 551; the 32-layer tank at 10 ms still calm (KE 1.9 J)
-//   kWarmStart 0.95 or 1               the 32-layer tank at 10 ms blows up (particles at 10 m/s)
-//   kRelaxDown 0.5                     the 40-layer dam break and the tank at 5 ms blow up
-//   counting expansion under pressure in the error too: stable at 1, but 31 366 pour iterations
+// Each iteration only adds pressure where the fluid is still compressed (B&K's clamp rho* >= rho0), so an
+// iteration cannot oscillate: this is what keeps the unrelaxed Jacobi stable (with signed increments it
+// diverges on a 20-layer tank at omega = 1 and even 0.7, measured). Both solves keep their pressure per
+// particle (persistent columns, so the sort moves them) and start the next step from half of it where
+// the fluid is compressed: the warm start of B&K 2017 sec. 4.3. (Tried in the fifth session and dropped: taking pressure
+// back at a quarter of the Jacobi rate where the fluid is expanded, never below zero, with a 0.85 warm
+// start. It halved the pour's iterations, but the benchmark's 1M-particle column, 158 layers deep, blew
+// up within 21 steps, with a half warm start too; PROFILING.md has the figures.) A scene that uses WCSPH never creates
+// this solver, so it pays neither its columns nor its passes.
 #pragma once
 
 #include <vector>
@@ -55,11 +47,6 @@ struct DfsphContext {
 
 class DfsphSolver {
  public:
-  /// The share of the last step's pressure each solve starts from, and the rate, relative to the
-  /// compression's, at which an iteration takes back pressure where the fluid is expanded.
-  static constexpr float kWarmStart = 0.85f;
-  static constexpr float kRelaxDown = 0.25f;
-
   /// Registers the solver's columns in ioStore; inExpectedNeighbours is the count of a full neighbourhood.
   DfsphSolver(ParticleStore& ioStore, const SolverDesc& inDesc, float inExpectedNeighbours);
 
