@@ -165,9 +165,7 @@ TEST(MeshCollider, FluidDroppedIntoTheTeacupStaysInIt) {
                 z = s.floats(ParticleStore::kPosZ)[i];
     outside += (z < 0.006f || z > 0.061f || std::sqrt(x * x + y * y) > 0.038f) ? 1u : 0u;
   }
-  // Measured: 21-31 of the 3 072 over the rim at 12 frames, for steps of 1-2 ms, both pressure solves
-  // (additions only with a half warm start, and the projected one); 1 % was inside that spread.
-  EXPECT_LE(outside, n / 50) << outside << " of " << n << " particles splashed out of the cup";
+  EXPECT_LE(outside, n / 100) << outside << " of " << n << " particles splashed out of the cup";
   EXPECT_LT(w->stats().meanDensityError, 0.005f);
 }
 
