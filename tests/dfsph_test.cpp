@@ -22,6 +22,12 @@ SceneDesc tank(SolverType inSolver) {
   return scene;
 }
 
+SceneDesc dfsphDamBreak(float inSpacing) {
+  SceneDesc scene = test::damBreak(inSpacing);
+  scene.solver.type = SolverType::Dfsph;
+  return scene;
+}
+
 TEST(Dfsph, StillTankStaysWithinPointOnePercentAtFourTimesTheWcsphStep) {
   // The step WCSPH needs here: its own stable step on the same tank.
   auto wc = make(tank(SolverType::Wcsph));
@@ -48,8 +54,7 @@ TEST(Dfsph, StillTankStaysWithinPointOnePercentAtFourTimesTheWcsphStep) {
 }
 
 TEST(Dfsph, DivergenceErrorStaysBoundedDuringADamBreak) {
-  SceneDesc scene = test::damBreak(0.04f);
-  scene.solver.type = SolverType::Dfsph;
+  SceneDesc scene = dfsphDamBreak(0.04f);
   auto w = make(scene);
   const uint32_t n = w->particles().size();
   const double budget = energyBudget(*w, 0.0f);
@@ -72,8 +77,7 @@ TEST(Dfsph, AStepShortOfTheRequestLeavesNoSliver) {
   // stable length would leave a sliver of the request, in which the density solve would remove the
   // remaining compression at metres per second. The step must either land or leave at least half of
   // itself, and never exceed the stable step.
-  SceneDesc scene = test::damBreak(0.04f);
-  scene.solver.type = SolverType::Dfsph;
+  SceneDesc scene = dfsphDamBreak(0.04f);
   auto w = make(scene);
   const uint32_t n = w->particles().size();
   const double budget = energyBudget(*w, 0.0f);
@@ -84,7 +88,8 @@ TEST(Dfsph, AStepShortOfTheRequestLeavesNoSliver) {
     const StepStatus st = w->step(request);
     const float rest = request - st.dt;
     EXPECT_LE(st.dt, st.stableDt * (1.0f + 1e-6f)) << "step " << k;
-    EXPECT_TRUE(rest <= 1e-9f || rest >= 0.5f * st.dt * (1.0f - 1e-5f)) << "step " << k << ": " << rest << " left after " << st.dt;
+    EXPECT_TRUE(rest <= 1e-9f || rest >= 0.5f * st.dt * (1.0f - 1e-5f))
+        << "step " << k << ": " << rest << " left after " << st.dt;
     split += rest >= 0.4f * request ? 1 : 0;
     stable = st.stableDt;
   }
@@ -97,8 +102,7 @@ TEST(Dfsph, PairListsGiveTheCellWalksResult) {
   // order. One step of a dam break agrees to float rounding (measured: 1e-7 relative in the density
   // error); later steps drift apart chaotically (the clamp and the neighbour-count threshold turn
   // rounding into discrete changes, ~10x per step here), so the run is compared by its physics instead.
-  SceneDesc scene = test::damBreak(0.04f);
-  scene.solver.type = SolverType::Dfsph;
+  SceneDesc scene = dfsphDamBreak(0.04f);
   scene.solver.pairLists = true;
   auto listed = make(scene);
   scene.solver.pairLists = false;
@@ -155,8 +159,7 @@ TEST(Dfsph, MomentumIsConservedWithoutGravityOrColliders) {
 }
 
 TEST(DfsphHeavy, DamBreakRunsToRest) {
-  SceneDesc scene = test::damBreak(0.025f);
-  scene.solver.type = SolverType::Dfsph;
+  SceneDesc scene = dfsphDamBreak(0.025f);
   auto w = make(scene);
   const uint32_t n = w->particles().size();
   const double budget = energyBudget(*w, 0.0f);

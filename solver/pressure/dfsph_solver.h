@@ -11,11 +11,13 @@
 // iteration cannot oscillate: this is what keeps the unrelaxed Jacobi stable (with signed increments it
 // diverges on a 20-layer tank at omega = 1 and even 0.7, measured). Both solves keep their pressure per
 // particle (persistent columns, so the sort moves them) and start the next step from half of it where
-// the fluid is compressed: the warm start of B&K 2017 sec. 4.3. (Tried in the fifth session and dropped: taking pressure
-// back at a quarter of the Jacobi rate where the fluid is expanded, never below zero, with a 0.85 warm
-// start. It halved the pour's iterations, but the benchmark's 1M-particle column, 158 layers deep, blew
-// up within 21 steps, with a half warm start too; PROFILING.md has the figures.) A scene that uses WCSPH never creates
+// the fluid is compressed: the warm start of B&K 2017 sec. 4.3. A scene that uses WCSPH never creates
 // this solver, so it pays neither its columns nor its passes.
+//
+// Tried in the fifth session and dropped: taking pressure back at a quarter of the Jacobi rate where the
+// fluid is expanded, never below zero, with a 0.85 warm start. It halved the pour's iterations, but the
+// benchmark's 1M-particle column, 158 layers deep, blew up within 21 steps, with a half warm start too
+// (PROFILING.md has the figures).
 #pragma once
 
 #include <vector>
