@@ -4,7 +4,9 @@
 // for the same reason). A pass that builds it (the density pass, which visits every pair anyway) writes,
 // per pair, the neighbour's index and G_ij = m_j grad W_ij (16 bytes); an iteration then reads
 // contiguous pairs and gathers only the neighbour's changing value (velocity or pressure) instead of
-// re-packing and re-testing all candidates of the 27 cells.
+// re-packing and re-testing all candidates of the 27 cells. Each particle's run is padded to a whole
+// number of batches with pairs (i, i, G = 0), which add nothing, so a pass reads whole batches with no
+// tail mask and every index it loads is a particle's.
 //
 // Storage is per pass block (the same fixed blocks every pass uses), so blocks build in parallel without
 // a count-then-fill pass, and each particle records where its pairs sit in its block.
@@ -20,24 +22,24 @@ namespace sph {
 /// The pairs of the particles of one pass block; a cache line of its own, since its size is written per
 /// particle while the neighbouring block fills on the other thread.
 struct alignas(64) PairBlock {
-  std::vector<float> j;           ///< neighbour index, float-encoded (exact below 2^24)
+  std::vector<int32_t> j;         ///< neighbour index
   std::vector<float> gx, gy, gz;  ///< m_j grad W_ij
   uint32_t size = 0;              ///< pairs written
 
-  /// Room for inMore pairs plus one batch of slack (compressed stores write a whole batch).
+  /// Room for inMore pairs plus one batch of slack (compressed stores write a whole batch, and the
+  /// padding completes one).
   void reserve(uint32_t inMore) {
     const std::size_t need = std::size_t(size) + inMore + simd::kWidthW;
     if (j.size() >= need) return;
     const std::size_t cap = need * 3 / 2;
-    // Zero-filled: lanes past a particle's last pair are read (then masked), so they hold index 0.
-    j.resize(cap, 0.0f), gx.resize(cap, 0.0f), gy.resize(cap, 0.0f), gz.resize(cap, 0.0f);
+    j.resize(cap, 0), gx.resize(cap, 0.0f), gy.resize(cap, 0.0f), gz.resize(cap, 0.0f);
   }
 };
 
 /// Pairs of every particle, valid for the positions they were built from.
 struct PairList {
   std::vector<PairBlock> blocks;
-  std::vector<uint32_t> begin, end;  ///< per particle: its pairs in its block
+  std::vector<uint32_t> begin, end;  ///< per particle: its pairs in its block (end - begin: whole batches)
   uint32_t count = 0;                ///< particles the list was built for (0 = not built)
 
   /// Prepares for inN particles in inBlockCount pass blocks; keeps the blocks' memory.

@@ -57,13 +57,20 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
           if (pairs) {
             const auto keep = inMask & (inR2 > F(0.0f));
             const uint32_t at = pairs->size;
-            pairs->size += static_cast<uint32_t>(simd::compressStore(pairs->j.data() + at, keep, simd::load<F>(index + inK)));
+            pairs->size += static_cast<uint32_t>(simd::compressStoreIndex(pairs->j.data() + at, keep, simd::load<F>(index + inK)));
             simd::compressStore(pairs->gx.data() + at, keep, s * inDx);
             simd::compressStore(pairs->gy.data() + at, keep, s * inDy);
             simd::compressStore(pairs->gz.data() + at, keep, s * inDz);
           }
         });
-        if (pairs) outPairs->end[i] = pairs->size;
+        if (pairs) {
+          // Pad the run to whole batches with (i, G = 0): the listed passes then need no tail mask.
+          for (; (pairs->size - outPairs->begin[i]) % simd::Traits<F>::kWidth != 0; ++pairs->size) {
+            pairs->j[pairs->size] = static_cast<int32_t>(i);
+            pairs->gx[pairs->size] = pairs->gy[pairs->size] = pairs->gz[pairs->size] = 0.0f;
+          }
+          outPairs->end[i] = pairs->size;
+        }
         Vec3 wallGrad;
         const float wallRho = inWallPhi(i, wallGrad);
         const Vec3 g{simd::reduceAdd(gx) + wallGrad.x, simd::reduceAdd(gy) + wallGrad.y, simd::reduceAdd(gz) + wallGrad.z};
@@ -107,32 +114,30 @@ void dfsphDensityChange(const TaskPool& inPool, const CellGrid& inGrid, const K&
 inline constexpr uint32_t kListBlock = 256;
 static_assert(kPassBlock % kListBlock == 0, "a list sub-block lies in one pair block");
 
-/// Calls inFn(mask, index, gx, gy, gz) for each W-lane chunk of particle i's pairs in inBlock; lanes past
-/// the last pair are masked and their index is 0.
+/// Calls inFn(index, gx, gy, gz) for each W-pair batch of particle i's pairs in inBlock: index points at
+/// the batch's W neighbour indices (runs are padded to whole batches).
 template <class F, class Fn>
 inline void forEachPair(const PairBlock& inBlock, uint32_t inBegin, uint32_t inEnd, Fn&& inFn) {
   constexpr int W = simd::Traits<F>::kWidth;
-  for (uint32_t k = inBegin; k < inEnd; k += W) {
-    const auto mask = simd::tailMask<F>(static_cast<int>(inEnd - k));
-    const F index = simd::select(mask, simd::load<F>(inBlock.j.data() + k), F(0.0f));
-    inFn(mask, index, simd::select(mask, simd::load<F>(inBlock.gx.data() + k), F(0.0f)),
-         simd::select(mask, simd::load<F>(inBlock.gy.data() + k), F(0.0f)),
-         simd::select(mask, simd::load<F>(inBlock.gz.data() + k), F(0.0f)));
-  }
+  for (uint32_t k = inBegin; k < inEnd; k += W)
+    inFn(inBlock.j.data() + k, simd::load<F>(inBlock.gx.data() + k), simd::load<F>(inBlock.gy.data() + k),
+         simd::load<F>(inBlock.gz.data() + k));
 }
 
-/// dfsphDensityChange over the pairs of the last density pass (positions unchanged since).
+/// dfsphDensityChange over the pairs of the last density pass (positions unchanged since); inVxyz holds
+/// each particle's velocity as a 16-byte record (x, y, z, unused), the same as vx, vy, vz.
 template <class F, class Out>
 void dfsphDensityChangeListed(const TaskPool& inPool, const PairList& inPairs, float inRho0, const FluidView& inV,
-                              const Out& inOut) {
+                              const float* inVxyz, const Out& inOut) {
   inPool.parallelFor(inV.n, kListBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     const PairBlock& pairs = inPairs.blocks[inBegin / kPassBlock];
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       const F vxi(inV.vx[i]), vyi(inV.vy[i]), vzi(inV.vz[i]);
       F sum(0.0f);
-      forEachPair<F>(pairs, inPairs.begin[i], inPairs.end[i], [&](auto, F inJ, F inGx, F inGy, F inGz) {
-        sum = simd::fma(vxi - simd::gather(inV.vx, inJ), inGx,
-                        simd::fma(vyi - simd::gather(inV.vy, inJ), inGy, simd::fma(vzi - simd::gather(inV.vz, inJ), inGz, sum)));
+      forEachPair<F>(pairs, inPairs.begin[i], inPairs.end[i], [&](const int32_t* inJ, F inGx, F inGy, F inGz) {
+        F vxj, vyj, vzj;
+        simd::loadXyzLanes(inVxyz, inJ, vxj, vyj, vzj);
+        sum = simd::fma(vxi - vxj, inGx, simd::fma(vyi - vyj, inGy, simd::fma(vzi - vzj, inGz, sum)));
       });
       const float wall = inRho0 * (inV.vx[i] * inV.wgx[i] + inV.vy[i] * inV.wgy[i] + inV.vz[i] * inV.wgz[i]);
       inOut(i, simd::reduceAdd(sum) + wall);
@@ -140,25 +145,27 @@ void dfsphDensityChangeListed(const TaskPool& inPool, const PairList& inPairs, f
   });
 }
 
-/// dfsphPressureVelocity over the pairs of the last density pass (positions unchanged since).
+/// dfsphPressureVelocity over the pairs of the last density pass (positions unchanged since); also writes
+/// the new velocities into ioVxyz (dfsphDensityChangeListed's records).
 template <class F>
 void dfsphPressureVelocityListed(const TaskPool& inPool, const PairList& inPairs, float inRho0, float inDt,
-                                 const float* inP, const FluidView& ioV) {
+                                 const float* inP, const FluidView& ioV, float* ioVxyz) {
   inPool.parallelFor(ioV.n, kListBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     const PairBlock& pairs = inPairs.blocks[inBegin / kPassBlock];
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       const F pi(inP[i]);
       F ax(0.0f), ay(0.0f), az(0.0f);
-      forEachPair<F>(pairs, inPairs.begin[i], inPairs.end[i], [&](auto, F inJ, F inGx, F inGy, F inGz) {
-        const F s = pi + simd::gather(inP, inJ);
+      forEachPair<F>(pairs, inPairs.begin[i], inPairs.end[i], [&](const int32_t* inJ, F inGx, F inGy, F inGz) {
+        const F s = pi + simd::loadLanes(inP, inJ, F{});
         ax = simd::fma(s, inGx, ax);
         ay = simd::fma(s, inGy, ay);
         az = simd::fma(s, inGz, az);
       });
       const float wall = 2.0f * inRho0 * inP[i];  // pressure mirroring, as dfsphPressureVelocity
-      ioV.vx[i] -= inDt * (simd::reduceAdd(ax) + wall * ioV.wgx[i]);
-      ioV.vy[i] -= inDt * (simd::reduceAdd(ay) + wall * ioV.wgy[i]);
-      ioV.vz[i] -= inDt * (simd::reduceAdd(az) + wall * ioV.wgz[i]);
+      float* rec = ioVxyz + 4 * std::size_t(i);
+      rec[0] = ioV.vx[i] -= inDt * (simd::reduceAdd(ax) + wall * ioV.wgx[i]);
+      rec[1] = ioV.vy[i] -= inDt * (simd::reduceAdd(ay) + wall * ioV.wgy[i]);
+      rec[2] = ioV.vz[i] -= inDt * (simd::reduceAdd(az) + wall * ioV.wgz[i]);
     }
   });
 }

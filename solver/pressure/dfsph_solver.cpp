@@ -100,12 +100,21 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   // The two sums of an iteration: over the pair list when the density pass built one for these
   // positions, else by walking the cells (the reference path, and the one for huge counts).
   const bool listed = m_pairs.count == n && n > 0;
+  // The listed passes read the neighbours' velocities as 16-byte records, kept beside vx, vy, vz.
+  if (listed) {
+    m_vxyz.resize(4 * std::size_t(n));
+    float* rec = m_vxyz.data();
+    inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+      for (uint32_t i = inBegin; i < inEnd; ++i)
+        rec[4 * i] = v.vx[i], rec[4 * i + 1] = v.vy[i], rec[4 * i + 2] = v.vz[i], rec[4 * i + 3] = 0.0f;
+    });
+  }
   auto densityChange = [&](const auto& inOut) {
-    if (listed) dfsphDensityChangeListed<F>(inCtx.pool, m_pairs, rho0, v, inOut);
+    if (listed) dfsphDensityChangeListed<F>(inCtx.pool, m_pairs, rho0, v, m_vxyz.data(), inOut);
     else dfsphDensityChange<F>(inCtx.pool, inCtx.grid, inKernel, rho0, v, inOut);
   };
   auto pressureVelocity = [&](const float* inP) {
-    if (listed) dfsphPressureVelocityListed<F>(inCtx.pool, m_pairs, rho0, dt, inP, v);
+    if (listed) dfsphPressureVelocityListed<F>(inCtx.pool, m_pairs, rho0, dt, inP, v, m_vxyz.data());
     else dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, dt, inP, v);
   };
   if (warm) {

@@ -71,6 +71,7 @@ class DfsphSolver {
   float m_lastDensityDt = 0.0f, m_lastDivergenceDt = 0.0f;  // the steps they were solved for
   std::vector<float> m_pressure;             // this solve's P, reused across steps
   std::vector<float> m_index;                // float(i), the pair list's index column
+  std::vector<float> m_vxyz;                 // the velocities as 16-byte records, for the listed passes
   PairList m_pairs;                          // the density pass's pairs, for both solves of the step
 };
 

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #if !defined(SPH_SIMD_SCALAR)
@@ -79,6 +80,18 @@ inline int compressStore(float* outP, Mask1 inM, Float1 inV) {
 
 /// inBase[k] for the float-encoded index k (exact below 2^24) of each lane.
 inline Float1 gather(const float* inBase, Float1 inIndex) { return {inBase[static_cast<uint32_t>(inIndex.v)]}; }
+/// compressStore for a float-encoded index (exact below 2^24), written as int32.
+inline int compressStoreIndex(int32_t* outP, Mask1 inM, Float1 inIndex) {
+  *outP = static_cast<int32_t>(inIndex.v);
+  return inM.v ? 1 : 0;
+}
+/// inBase[inIndex[k]] for the W indices at inIndex (lane k from inIndex[k]).
+inline Float1 loadLanes(const float* inBase, const int32_t* inIndex, Float1) { return {inBase[inIndex[0]]}; }
+/// The x, y, z of the W points inXyzw[4 inIndex[k] + 0, 1, 2] (16-byte records x, y, z, unused).
+inline void loadXyzLanes(const float* inXyzw, const int32_t* inIndex, Float1& outX, Float1& outY, Float1& outZ) {
+  const float* p = inXyzw + 4 * std::size_t(inIndex[0]);
+  outX = p[0], outY = p[1], outZ = p[2];
+}
 
 #if !defined(SPH_SIMD_SCALAR)
 using FloatX = xsimd::batch<float>;
@@ -167,6 +180,87 @@ inline int compressStore(float* outP, MaskX inM, FloatX inV) {
   for (int i = 0; i < Traits<FloatX>::kWidth; ++i)
     if (keep[i] != 0.0f) outP[n++] = lanes[i];
   return n;
+#endif
+}
+
+/// compressStore for a float-encoded index (exact below 2^24), written as int32.
+inline int compressStoreIndex(int32_t* outP, MaskX inM, FloatX inIndex) {
+#if defined(__AVX512F__)
+  const __mmask16 k = inM;
+  _mm512_storeu_si512(outP, _mm512_maskz_compress_epi32(k, _mm512_cvttps_epi32(inIndex)));
+  return __builtin_popcount(k);
+#elif defined(__AVX2__)
+  const int bits = _mm256_movemask_ps(inM);
+  const __m256i idx = _mm256_cvtepu8_epi32(_mm_cvtsi64_si128(static_cast<long long>(kCompressLut8.v[bits])));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(outP), _mm256_permutevar8x32_epi32(_mm256_cvttps_epi32(inIndex), idx));
+  return __builtin_popcount(bits);
+#else
+  alignas(64) float lanes[Traits<FloatX>::kWidth];
+  alignas(64) float keep[Traits<FloatX>::kWidth];
+  inIndex.store_aligned(lanes);
+  select(inM, FloatX(1.0f), FloatX(0.0f)).store_aligned(keep);
+  int n = 0;
+  for (int i = 0; i < Traits<FloatX>::kWidth; ++i)
+    if (keep[i] != 0.0f) outP[n++] = static_cast<int32_t>(lanes[i]);
+  return n;
+#endif
+}
+
+// The two loads of a listed pass's neighbour values. Zen 3's hardware gather of 8 floats costs as much
+// as 8 scalar loads plus their inserts twice over (measured: a 40-pair sum of one value took 32 ns per
+// particle by vgatherdps, 16 ns by scalar loads; of three values 58 ns by three gathers, 21 ns by one
+// 16-byte load per neighbour and a transpose), so both load lane by lane from int32 indices.
+
+/// inBase[inIndex[k]] for the W indices at inIndex (lane k from inIndex[k]).
+inline FloatX loadLanes(const float* inBase, const int32_t* inIndex, FloatX) {
+  const int32_t* q = inIndex;
+#if defined(__AVX512F__)
+  return _mm512_setr_ps(inBase[q[0]], inBase[q[1]], inBase[q[2]], inBase[q[3]], inBase[q[4]], inBase[q[5]],
+                        inBase[q[6]], inBase[q[7]], inBase[q[8]], inBase[q[9]], inBase[q[10]], inBase[q[11]],
+                        inBase[q[12]], inBase[q[13]], inBase[q[14]], inBase[q[15]]);
+#elif defined(__AVX2__)
+  return _mm256_setr_ps(inBase[q[0]], inBase[q[1]], inBase[q[2]], inBase[q[3]], inBase[q[4]], inBase[q[5]],
+                        inBase[q[6]], inBase[q[7]]);
+#else
+  alignas(64) float lanes[Traits<FloatX>::kWidth];
+  for (int k = 0; k < Traits<FloatX>::kWidth; ++k) lanes[k] = inBase[q[k]];
+  return FloatX::load_aligned(lanes);
+#endif
+}
+
+/// The x, y, z of the W points inXyzw[4 inIndex[k] + 0, 1, 2] (16-byte records x, y, z, unused): one
+/// 16-byte load per lane, records k, k+4, k+8, k+12 in the 128-bit parts of register k, then the 4 x 4
+/// transpose of each 128-bit part (x0 x1 x2 x3 | x4 ... in lane order).
+inline void loadXyzLanes(const float* inXyzw, const int32_t* inIndex, FloatX& outX, FloatX& outY, FloatX& outZ) {
+  const auto rec = [&](int inK) { return _mm_loadu_ps(inXyzw + 4 * std::size_t(inIndex[inK])); };
+#if defined(__AVX512F__)
+  const auto row = [&](int inK) {
+    __m512 r = _mm512_castps128_ps512(rec(inK));
+    r = _mm512_insertf32x4(r, rec(inK + 4), 1);
+    r = _mm512_insertf32x4(r, rec(inK + 8), 2);
+    return _mm512_insertf32x4(r, rec(inK + 12), 3);
+  };
+  const __m512 r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
+  const __m512 t0 = _mm512_unpacklo_ps(r0, r1), t1 = _mm512_unpackhi_ps(r0, r1);
+  const __m512 t2 = _mm512_unpacklo_ps(r2, r3), t3 = _mm512_unpackhi_ps(r2, r3);
+  outX = _mm512_shuffle_ps(t0, t2, 0x44);
+  outY = _mm512_shuffle_ps(t0, t2, 0xEE);
+  outZ = _mm512_shuffle_ps(t1, t3, 0x44);
+#elif defined(__AVX2__)
+  const auto row = [&](int inK) { return _mm256_insertf128_ps(_mm256_castps128_ps256(rec(inK)), rec(inK + 4), 1); };
+  const __m256 r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
+  const __m256 t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpackhi_ps(r0, r1);
+  const __m256 t2 = _mm256_unpacklo_ps(r2, r3), t3 = _mm256_unpackhi_ps(r2, r3);
+  outX = _mm256_shuffle_ps(t0, t2, 0x44);
+  outY = _mm256_shuffle_ps(t0, t2, 0xEE);
+  outZ = _mm256_shuffle_ps(t1, t3, 0x44);
+#else
+  alignas(64) float x[Traits<FloatX>::kWidth], y[Traits<FloatX>::kWidth], z[Traits<FloatX>::kWidth];
+  for (int k = 0; k < Traits<FloatX>::kWidth; ++k) {
+    const float* p = inXyzw + 4 * std::size_t(inIndex[k]);
+    x[k] = p[0], y[k] = p[1], z[k] = p[2];
+  }
+  outX = FloatX::load_aligned(x), outY = FloatX::load_aligned(y), outZ = FloatX::load_aligned(z);
 #endif
 }
 
