@@ -199,14 +199,22 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
         continue;
       }
       bool moved = false;
+      // The first loop's mesh distances, for the first sweep while the particle has not moved (the same
+      // samples; a mesh distance costs a trilinear sample and collide takes one per mesh and particle).
+      constexpr std::size_t kCached = 8;
+      float meshDistance[kCached];
       // Thin mesh walls first: a particle that crossed into a mesh's solid this step is put back where its path met
       // the contact distance, found by bisection between the start of the step (x - dt v, outside) and
       // now. Projecting along the field's normal instead would push a particle that passed the middle
       // of a thin shell out of its far side: through the wall.
       // The inside tests use the distance alone; only a contact needs the normal.
-      for (const Primitive& p : inPrims) {
+      for (std::size_t pi = 0; pi < inPrims.size(); ++pi) {
+        const Primitive& p = inPrims[pi];
         Vec3 n;
-        if (p.kind != Primitive::Kind::Mesh || p.distanceOnly(ioV.x[i], ioV.y[i], ioV.z[i]) - inRadius >= 0.0f) continue;
+        if (p.kind != Primitive::Kind::Mesh) continue;
+        const float d0 = p.distanceOnly(ioV.x[i], ioV.y[i], ioV.z[i]);
+        if (pi < kCached) meshDistance[pi] = d0;
+        if (d0 - inRadius >= 0.0f) continue;
         const Vec3 now{ioV.x[i], ioV.y[i], ioV.z[i]};
         const Vec3 start = now - Vec3{ioV.vx[i], ioV.vy[i], ioV.vz[i]} * inDt;
         if (p.distanceOnly(start.x, start.y, start.z) - inRadius < 0.0f) continue;  // was inside already
@@ -234,8 +242,10 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
       // the cup's floor-wall corner, measured).
       for (int sweep = 0; sweep < 8; ++sweep) {
         bool inside = false;
-        for (const Primitive& p : inPrims) {
-          if (p.distanceOnly(ioV.x[i], ioV.y[i], ioV.z[i]) - inRadius >= 0.0f) continue;
+        for (std::size_t pi = 0; pi < inPrims.size(); ++pi) {
+          const Primitive& p = inPrims[pi];
+          const bool cached = !moved && sweep == 0 && pi < kCached && p.kind == Primitive::Kind::Mesh;
+          if ((cached ? meshDistance[pi] : p.distanceOnly(ioV.x[i], ioV.y[i], ioV.z[i])) - inRadius >= 0.0f) continue;
           Vec3 n;
           const float d = p.distance(ioV.x[i], ioV.y[i], ioV.z[i], n) - inRadius;
           if (d >= 0.0f) continue;

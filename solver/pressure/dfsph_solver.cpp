@@ -113,9 +113,10 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     if (listed) dfsphDensityChangeListed<F>(inCtx.pool, m_pairs, rho0, v, m_vxyz.data(), inOut);
     else dfsphDensityChange<F>(inCtx.pool, inCtx.grid, inKernel, rho0, v, inOut);
   };
-  auto pressureVelocity = [&](const float* inP) {
-    if (listed) dfsphPressureVelocityListed<F>(inCtx.pool, m_pairs, rho0, dt, inP, v, m_vxyz.data());
-    else dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, dt, inP, v);
+  // The velocity pass for the increment inP; with ioSum, the same pass adds inP to it (one loop less).
+  auto pressureVelocity = [&](const float* inP, float* ioSum) {
+    if (listed) dfsphPressureVelocityListed<F>(inCtx.pool, m_pairs, rho0, dt, inP, v, m_vxyz.data(), ioSum);
+    else dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, dt, inP, v, ioSum);
   };
   if (warm) {
     densityChange([&](uint32_t inI, float inDrho) {
@@ -123,7 +124,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
       pressure[inI] = sourceOf(inI, inDrho) > 0.0f ? 0.5f * last : 0.0f;
       delta[inI] = pressure[inI];
     });
-    pressureVelocity(delta);
+    pressureVelocity(delta, nullptr);
   }
 
   const int minIterations = inDivergence ? 1 : 2;
@@ -150,10 +151,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     report.error = n > 0 ? static_cast<float>(sum / (double(n) * rho0)) : 0.0f;
     if ((report.iterations >= minIterations && report.error <= tolerance) || report.iterations >= m_desc.maxIterations)
       break;
-    pressureVelocity(delta);
-    inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-      for (uint32_t i = inBegin; i < inEnd; ++i) pressure[i] += delta[i];
-    });
+    pressureVelocity(delta, pressure.data());
     ++report.iterations;
   }
 
