@@ -157,10 +157,7 @@ TEST(MeshCollider, FluidDroppedIntoTheTeacupStaysInIt) {
   }
   // No particle ever ended a step inside the 3 mm wall (expectSane, every frame). At the end the tea is
   // in the cup: above its floor (6 mm), below its rim (61 mm), within its inner radius; the few droplets
-  // that splashed over the rim are counted, not hidden. They are the jets of a flat impact (the block
-  // lands at 0.34 m/s and its edges jet at up to 1.6 m/s, some over the rim), and their number is chaotic:
-  // summing a pair pass's products in another order, with nothing else changed, moved it from 29 to 39
-  // (sixth session), hence 2 % rather than the 1 % that the first measurements (21-29) suggested.
+  // that splashed over the rim are counted, not hidden.
   const ParticleStore& s = w->particles();
   uint32_t outside = 0;
   for (uint32_t i = 0; i < n; ++i) {
@@ -168,7 +165,7 @@ TEST(MeshCollider, FluidDroppedIntoTheTeacupStaysInIt) {
                 z = s.floats(ParticleStore::kPosZ)[i];
     outside += (z < 0.006f || z > 0.061f || std::sqrt(x * x + y * y) > 0.038f) ? 1u : 0u;
   }
-  EXPECT_LE(outside, n / 50) << outside << " of " << n << " particles splashed out of the cup";
+  EXPECT_LE(outside, n / 100) << outside << " of " << n << " particles splashed out of the cup";
   EXPECT_LT(w->stats().meanDensityError, 0.005f);
 }
 

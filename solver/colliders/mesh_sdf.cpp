@@ -98,26 +98,16 @@ Result<std::shared_ptr<const MeshSdf>> MeshSdf::build(const IndexedMesh& inMesh,
   return std::shared_ptr<const MeshSdf>(std::move(sdf));
 }
 
-float MeshSdf::trilinear(Vec3 inP, Vec3* outGrad) const {
+float MeshSdf::trilinear(Vec3 inP) const {
   const float fx = (inP.x - m_origin.x) / m_cell, fy = (inP.y - m_origin.y) / m_cell, fz = (inP.z - m_origin.z) / m_cell;
   const int i = std::clamp(int(std::floor(fx)), 0, m_nx - 2), j = std::clamp(int(std::floor(fy)), 0, m_ny - 2),
             k = std::clamp(int(std::floor(fz)), 0, m_nz - 2);
   const float u = std::clamp(fx - float(i), 0.0f, 1.0f), v = std::clamp(fy - float(j), 0.0f, 1.0f),
               w = std::clamp(fz - float(k), 0.0f, 1.0f);
-  const float n000 = node(i, j, k), n100 = node(i + 1, j, k), n010 = node(i, j + 1, k), n110 = node(i + 1, j + 1, k);
-  const float n001 = node(i, j, k + 1), n101 = node(i + 1, j, k + 1), n011 = node(i, j + 1, k + 1),
-              n111 = node(i + 1, j + 1, k + 1);
-  const float c00 = n000 * (1 - u) + n100 * u;
-  const float c10 = n010 * (1 - u) + n110 * u;
-  const float c01 = n001 * (1 - u) + n101 * u;
-  const float c11 = n011 * (1 - u) + n111 * u;
-  if (outGrad) {
-    // The interpolant's own gradient in this cell (times the cell size, which normalising removes).
-    const float a0 = n100 - n000, a1 = n110 - n010, a2 = n101 - n001, a3 = n111 - n011;
-    *outGrad = {(a0 * (1 - v) + a1 * v) * (1 - w) + (a2 * (1 - v) + a3 * v) * w,
-                (c10 - c00) * (1 - w) + (c11 - c01) * w,
-                (c01 - c00) * (1 - v) + (c11 - c10) * v};
-  }
+  const float c00 = node(i, j, k) * (1 - u) + node(i + 1, j, k) * u;
+  const float c10 = node(i, j + 1, k) * (1 - u) + node(i + 1, j + 1, k) * u;
+  const float c01 = node(i, j, k + 1) * (1 - u) + node(i + 1, j, k + 1) * u;
+  const float c11 = node(i, j + 1, k + 1) * (1 - u) + node(i + 1, j + 1, k + 1) * u;
   return (c00 * (1 - v) + c10 * v) * (1 - w) + (c01 * (1 - v) + c11 * v) * w;
 }
 
@@ -134,16 +124,18 @@ float MeshSdf::distance(Vec3 inP, Vec3& outN) const {
     outN = {0, 0, 1};
     return m_band;
   }
-  Vec3 g;
-  const float d = trilinear(inP, &g);
+  const float d = trilinear(inP);
   // Beyond the support radius (2/3 of the band) no caller uses the normal: the wall term ignores d >= h
-  // and contacts need d < s / 2.
+  // and contacts need d < s / 2. Most particles are there, so the six extra samples are skipped.
   if (d > (2.0f / 3.0f) * m_band) {
     outN = {0, 0, 1};
     return d;
   }
-  // Normal: the gradient of the trilinear interpolant in the sample's cell, from the same eight nodes as
-  // the distance. (Central differences half a cell apart took six more samples, 10 % of the pour's time.)
+  // Normal: central differences of the interpolated field (half a cell apart).
+  const float e = 0.5f * m_cell;
+  const Vec3 g{trilinear(inP + Vec3{e, 0, 0}) - trilinear(inP - Vec3{e, 0, 0}),
+               trilinear(inP + Vec3{0, e, 0}) - trilinear(inP - Vec3{0, e, 0}),
+               trilinear(inP + Vec3{0, 0, e}) - trilinear(inP - Vec3{0, 0, e})};
   outN = normalize(g);
   return d;
 }

@@ -41,8 +41,7 @@ class MeshSdf {
 
  private:
   float node(int inI, int inJ, int inK) const { return m_d[(std::size_t(inK) * m_ny + inJ) * m_nx + inI]; }
-  /// The interpolated distance; with outGrad, also its gradient in the sample's cell (in node units).
-  float trilinear(Vec3 inP, Vec3* outGrad = nullptr) const;
+  float trilinear(Vec3 inP) const;
 
   Vec3 m_origin;
   float m_cell = 1.0f, m_band = 0.0f, m_offset = 0.0f;
