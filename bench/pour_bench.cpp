@@ -20,6 +20,7 @@ void BM_Pour(benchmark::State& ioState) {
   scene.value().solver.pairLists = ioState.range(0) != 0;
   double wall = 0, simulated = 0;
   uint32_t inCup = 0, spilled = 0, particles = 0;
+  double densityIterations = 0, divergenceIterations = 0;
   StageTimes t;
   for (auto _ : ioState) {
     auto created = World::create(scene.value(), 2);
@@ -30,6 +31,9 @@ void BM_Pour(benchmark::State& ioState) {
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     simulated = w.time();
     t = w.stageTimes();
+    const FrameStats fs = w.stats();
+    densityIterations = double(fs.densityIterations);
+    divergenceIterations = double(fs.divergenceIterations);
     // The teacup stands at the origin: inner radius 30-38 mm, rim at z = 61.5 mm.
     const ParticleStore& p = w.particles();
     particles = p.size();
@@ -48,6 +52,9 @@ void BM_Pour(benchmark::State& ioState) {
   ioState.counters["in_cup"] = inCup;
   ioState.counters["spilled"] = spilled;
   ioState.counters["steps"] = double(t.steps);
+  // The work apart from the machine's speed: DFSPH iterations per step (each one two neighbour passes).
+  ioState.counters["density_iters"] = densityIterations / steps;
+  ioState.counters["divergence_iters"] = divergenceIterations / steps;
   ioState.counters["dt_ms"] = 1e3 * simulated / steps;
   ioState.counters["step_ms"] = t.total / steps;
   ioState.counters["density_ms"] = t.density / steps;

@@ -149,7 +149,7 @@ void dfsphDensityChangeListed(const TaskPool& inPool, const PairList& inPairs, f
 /// the new velocities into ioVxyz (dfsphDensityChangeListed's records).
 template <class F>
 void dfsphPressureVelocityListed(const TaskPool& inPool, const PairList& inPairs, float inRho0, float inDt,
-                                 const float* inP, const FluidView& ioV, float* ioVxyz, float* ioSum) {
+                                 const float* inP, const FluidView& ioV, float* ioVxyz) {
   inPool.parallelFor(ioV.n, kListBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     const PairBlock& pairs = inPairs.blocks[inBegin / kPassBlock];
     for (uint32_t i = inBegin; i < inEnd; ++i) {
@@ -166,16 +166,14 @@ void dfsphPressureVelocityListed(const TaskPool& inPool, const PairList& inPairs
       rec[0] = ioV.vx[i] -= inDt * (simd::reduceAdd(ax) + wall * ioV.wgx[i]);
       rec[1] = ioV.vy[i] -= inDt * (simd::reduceAdd(ay) + wall * ioV.wgy[i]);
       rec[2] = ioV.vz[i] -= inDt * (simd::reduceAdd(az) + wall * ioV.wgz[i]);
-      if (ioSum) ioSum[i] += inP[i];
     }
   });
 }
 
-/// v_i -= inDt [ sum_j m_j (P_i + P_j) grad W_ij + 2 rho0 P_i grad Phi_i ] (B&K 2017 eqs. 12, 14); with
-/// ioSum, also ioSum_i += P_i (the solver's running total, without a loop of its own).
+/// v_i -= inDt [ sum_j m_j (P_i + P_j) grad W_ij + 2 rho0 P_i grad Phi_i ] (B&K 2017 eqs. 12, 14).
 template <class F, class K>
 void dfsphPressureVelocity(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, float inRho0, float inDt,
-                           const float* inP, const FluidView& ioV, float* ioSum) {
+                           const float* inP, const FluidView& ioV) {
   // Reads x, m and P of the neighbours and writes only v_i, so v is updated in place.
   inPool.parallelFor(ioV.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     CellGather<F, 2> gather(inGrid, ioV.x, ioV.y, ioV.z, {ioV.m, inP});
@@ -200,7 +198,6 @@ void dfsphPressureVelocity(const TaskPool& inPool, const CellGrid& inGrid, const
         ioV.vx[i] -= inDt * (simd::reduceAdd(ax) + wall * ioV.wgx[i]);
         ioV.vy[i] -= inDt * (simd::reduceAdd(ay) + wall * ioV.wgy[i]);
         ioV.vz[i] -= inDt * (simd::reduceAdd(az) + wall * ioV.wgz[i]);
-        if (ioSum) ioSum[i] += inP[i];
       }
     }
   });

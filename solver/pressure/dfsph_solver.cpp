@@ -113,10 +113,9 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     if (listed) dfsphDensityChangeListed<F>(inCtx.pool, m_pairs, rho0, v, m_vxyz.data(), inOut);
     else dfsphDensityChange<F>(inCtx.pool, inCtx.grid, inKernel, rho0, v, inOut);
   };
-  // The velocity pass for the increment inP; with ioSum, the same pass adds inP to it (one loop less).
-  auto pressureVelocity = [&](const float* inP, float* ioSum) {
-    if (listed) dfsphPressureVelocityListed<F>(inCtx.pool, m_pairs, rho0, dt, inP, v, m_vxyz.data(), ioSum);
-    else dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, dt, inP, v, ioSum);
+  auto pressureVelocity = [&](const float* inP) {
+    if (listed) dfsphPressureVelocityListed<F>(inCtx.pool, m_pairs, rho0, dt, inP, v, m_vxyz.data());
+    else dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, dt, inP, v);
   };
   if (warm) {
     densityChange([&](uint32_t inI, float inDrho) {
@@ -124,7 +123,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
       pressure[inI] = sourceOf(inI, inDrho) > 0.0f ? 0.5f * last : 0.0f;
       delta[inI] = pressure[inI];
     });
-    pressureVelocity(delta, nullptr);
+    pressureVelocity(delta);
   }
 
   const int minIterations = inDivergence ? 1 : 2;
@@ -151,7 +150,12 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     report.error = n > 0 ? static_cast<float>(sum / (double(n) * rho0)) : 0.0f;
     if ((report.iterations >= minIterations && report.error <= tolerance) || report.iterations >= m_desc.maxIterations)
       break;
-    pressureVelocity(delta, pressure.data());
+    pressureVelocity(delta);
+    // A loop of its own: adding it inside the velocity pass (one barrier less) made the density solve
+    // 8 % slower on BM_Pour, back to back (sixth session).
+    inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+      for (uint32_t i = inBegin; i < inEnd; ++i) pressure[i] += delta[i];
+    });
     ++report.iterations;
   }
 
