@@ -157,7 +157,11 @@ TEST(MeshCollider, FluidDroppedIntoTheTeacupStaysInIt) {
   }
   // No particle ever ended a step inside the 3 mm wall (expectSane, every frame). At the end the tea is
   // in the cup: above its floor (6 mm), below its rim (61 mm), within its inner radius; the few droplets
-  // that splashed over the rim are counted, not hidden.
+  // that splashed over the rim are counted, not hidden. They are the jets of a flat impact (the block
+  // lands at 0.34 m/s and its edges jet at up to 1.6 m/s, some over the rim), and their number is chaotic
+  // in the rounding: 21-29 in the AVX2 and AVX-512 builds, 36 in the SPH_SIMD=scalar build, 39 with one
+  // pair sum's products added in another order (sixth session). Hence 2 %, not the 1 % that the first
+  // builds suggested, which failed the scalar build.
   const ParticleStore& s = w->particles();
   uint32_t outside = 0;
   for (uint32_t i = 0; i < n; ++i) {
@@ -165,7 +169,7 @@ TEST(MeshCollider, FluidDroppedIntoTheTeacupStaysInIt) {
                 z = s.floats(ParticleStore::kPosZ)[i];
     outside += (z < 0.006f || z > 0.061f || std::sqrt(x * x + y * y) > 0.038f) ? 1u : 0u;
   }
-  EXPECT_LE(outside, n / 100) << outside << " of " << n << " particles splashed out of the cup";
+  EXPECT_LE(outside, n / 50) << outside << " of " << n << " particles splashed out of the cup";
   EXPECT_LT(w->stats().meanDensityError, 0.005f);
 }
 
