@@ -195,13 +195,9 @@ inline int compressStoreIndex(int32_t* outP, MaskX inM, FloatX inIndex) {
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(outP), _mm256_permutevar8x32_epi32(_mm256_cvttps_epi32(inIndex), idx));
   return __builtin_popcount(bits);
 #else
-  alignas(64) float lanes[Traits<FloatX>::kWidth];
-  alignas(64) float keep[Traits<FloatX>::kWidth];
-  inIndex.store_aligned(lanes);
-  select(inM, FloatX(1.0f), FloatX(0.0f)).store_aligned(keep);
-  int n = 0;
-  for (int i = 0; i < Traits<FloatX>::kWidth; ++i)
-    if (keep[i] != 0.0f) outP[n++] = static_cast<int32_t>(lanes[i]);
+  alignas(64) float packed[Traits<FloatX>::kWidth];
+  const int n = compressStore(packed, inM, inIndex);
+  for (int i = 0; i < n; ++i) outP[i] = static_cast<int32_t>(packed[i]);
   return n;
 #endif
 }
