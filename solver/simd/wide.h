@@ -78,8 +78,6 @@ inline int compressStore(float* outP, Mask1 inM, Float1 inV) {
   return inM.v ? 1 : 0;
 }
 
-/// inBase[k] for the float-encoded index k (exact below 2^24) of each lane.
-inline Float1 gather(const float* inBase, Float1 inIndex) { return {inBase[static_cast<uint32_t>(inIndex.v)]}; }
 /// compressStore for a float-encoded index (exact below 2^24), written as int32.
 inline int compressStoreIndex(int32_t* outP, Mask1 inM, Float1 inIndex) {
   *outP = static_cast<int32_t>(inIndex.v);
@@ -120,20 +118,6 @@ inline float reduceMax(FloatX inV) {
   return m;
 }
 inline FloatX sqrt(FloatX inV) { return xsimd::sqrt(inV); }
-inline FloatX gather(const float* inBase, FloatX inIndex) {
-  // xsimd 8's float gather inserts lane by lane (each insert re-reads the index batch): 3x slower than
-  // the cell walk it replaces (measured). The hardware gathers, else a plain loop.
-#if defined(__AVX512F__)
-  return _mm512_i32gather_ps(_mm512_cvttps_epi32(inIndex), inBase, 4);
-#elif defined(__AVX2__)
-  return _mm256_i32gather_ps(inBase, _mm256_cvttps_epi32(inIndex), 4);
-#else
-  alignas(64) float lanes[Traits<FloatX>::kWidth];
-  inIndex.store_aligned(lanes);
-  for (float& l : lanes) l = inBase[static_cast<uint32_t>(l)];
-  return FloatX::load_aligned(lanes);
-#endif
-}
 inline FloatX fma(FloatX inA, FloatX inB, FloatX inC) { return xsimd::fma(inA, inB, inC); }
 inline FloatX max(FloatX inA, FloatX inB) { return xsimd::max(inA, inB); }
 inline FloatX min(FloatX inA, FloatX inB) { return xsimd::min(inA, inB); }
