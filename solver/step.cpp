@@ -289,8 +289,12 @@ StepStatus World::advanceTo(double inTime) {
     // Land on inTime without a sliver of a last step: when what remains is between one and two of the
     // last steps, take half of it now. A sliver would make DFSPH correct the whole remaining density
     // error in microseconds, with pressures that the warm start would then carry into the next step.
+    // "More than one step" has a margin: after a halving, what remains equals the step just taken up to
+    // the rounding of a float step against double time, and without the margin rounding upwards halved
+    // it again, and again (0.7, 0.35, 0.18, 0.09 ms to end a frame, measured in the pour).
+    constexpr double kLandingSlack = 1e-3;
     double request = inTime - m_time;
-    if (m_lastDt > 0.0f && request > m_lastDt && request < 2.0 * m_lastDt) request *= 0.5;
+    if (m_lastDt > 0.0f && request > m_lastDt * (1.0 + kLandingSlack) && request < 2.0 * m_lastDt) request *= 0.5;
     const StepStatus s = step(static_cast<float>(request));
     all.flags |= s.flags;
     all.projected += s.projected;

@@ -97,6 +97,30 @@ TEST(Dfsph, AStepShortOfTheRequestLeavesNoSliver) {
   expectSane(*w, n, budget);
 }
 
+TEST(Dfsph, FrameTimesAreReachedWithoutACascadeOfHalvings) {
+  // advanceTo halves the rest of a frame when it is between one and two of the last steps. The half it
+  // leaves equals the step just taken up to float rounding, and rounding upwards used to count as "more
+  // than one step": so it halved again, and again, and the frame ended in 0.7, 0.35, 0.18, 0.09 ms steps
+  // (measured in the pour, where such a cascade ended many frames and one flung cup-floor particles at
+  // 2.3 m/s). The step that lands on a frame time must be at least a quarter of a stable step.
+  SceneDesc scene = dfsphDamBreak(0.04f);
+  auto w = make(scene);
+  const uint32_t n = w->particles().size();
+  const double budget = energyBudget(*w, 0.0f);
+  int frames = 0;
+  for (double fps : {30.0, 24.0, 29.97, 60.0, 47.0}) {
+    for (int f = 0; f < 8; ++f, ++frames) {
+      const double to = w->time() + 1.0 / fps;
+      const StepStatus s = w->advanceTo(to);  // dt, stableDt: the landing step's
+      EXPECT_NEAR(w->time(), to, 1e-9);
+      EXPECT_GE(s.dt, 0.25f * std::min(s.stableDt, scene.solver.maxTimeStep))
+          << fps << " fps, frame " << f << ": landed with a " << s.dt << " s step";
+    }
+  }
+  EXPECT_EQ(frames, 40);
+  expectSane(*w, n, budget);
+}
+
 TEST(Dfsph, PairListsGiveTheCellWalksResult) {
   // The iterations over the density pass's pair lists sum the same terms as walking the cells, in another
   // order. One step of a dam break agrees to float rounding (measured: 1e-7 relative in the density
