@@ -122,9 +122,11 @@ TEST(Dfsph, FrameTimesAreReachedWithoutACascadeOfHalvings) {
 }
 
 TEST(Dfsph, PairListsGiveTheCellWalksResult) {
-  // The iterations over the density pass's pair lists sum the same terms as walking the cells, in another
-  // order. One step of a dam break agrees to float rounding (measured: 1e-7 relative in the density
-  // error); later steps drift apart chaotically (the clamp and the neighbour-count threshold turn
+  // The density pass that lists the pairs, and the iterations over the lists, sum the same terms as
+  // walking the cells, in another order. One step of a dam break agrees to float rounding: a density
+  // ratio rounds at ~1e-7, so the mean density error may differ by that much (measured: 1.2e-9 on 1e-4),
+  // and positions and velocities by a few 1e-6 (measured: 1.6e-6); a wrong G_ij moves them by ~1e-2.
+  // Later steps drift apart chaotically (the clamp and the neighbour-count threshold turn
   // rounding into discrete changes, ~10x per step here), so the run is compared by its physics instead.
   SceneDesc scene = dfsphDamBreak(0.04f);
   scene.solver.pairLists = true;
@@ -133,7 +135,7 @@ TEST(Dfsph, PairListsGiveTheCellWalksResult) {
   auto walked = make(scene);
   const StepStatus a = listed->step(1.0f), b = walked->step(1.0f);
   EXPECT_EQ(a.densityIterations, b.densityIterations);
-  EXPECT_NEAR(a.densityError, b.densityError, 1e-5 * b.densityError);
+  EXPECT_NEAR(a.densityError, b.densityError, 1e-7);
   const ParticleStore &p = listed->particles(), &q = walked->particles();
   ASSERT_EQ(p.size(), q.size());
   float worst = 0.0f;
@@ -141,7 +143,7 @@ TEST(Dfsph, PairListsGiveTheCellWalksResult) {
     for (ColumnId c : {ParticleStore::kPosX, ParticleStore::kPosY, ParticleStore::kPosZ, ParticleStore::kVelX,
                        ParticleStore::kVelY, ParticleStore::kVelZ})
       worst = std::max(worst, std::abs(p.floats(c)[i] - q.floats(c)[i]));
-  EXPECT_LT(worst, 1e-6f) << "largest difference in a position (m) or velocity (m/s) after one step";
+  EXPECT_LT(worst, 1e-5f) << "largest difference in a position (m) or velocity (m/s) after one step";
   // Over 0.1 s both converge every step and hold the same energy to a few percent.
   const double budget = energyBudget(*listed, 0.0f);
   for (World* w : {listed.get(), walked.get()}) {

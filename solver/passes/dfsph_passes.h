@@ -17,6 +17,7 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include "grid/cell_gather.h"
 #include "grid/pair_list.h"
@@ -31,45 +32,81 @@ namespace sph {
 template <class F, class K, class Wall, class Out>
 void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const FluidView& inV,
                            const float* inIndex, const Wall& inWallPhi, const Out& inOut, PairList* outPairs) {
+  constexpr int W = simd::Traits<F>::kWidth;
   if (outPairs) outPairs->reset(inV.n, TaskPool::blockCount(inV.n, kPassBlock));
   inPool.parallelFor(inV.n, kPassBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     CellGather<F, 2> gather(inGrid, inV.x, inV.y, inV.z, {inV.m, inIndex});
     PairBlock* pairs = outPairs ? &outPairs->blocks[inBlock] : nullptr;
+    std::vector<float> listedMass;  // m_j of the pairs being listed for particle i
     for (uint32_t i = inBegin; i < inEnd;) {
       const uint32_t groupEnd = gather.gather(i, inEnd);
       const float* m = gather.col(0);
       const float* index = gather.col(1);
       for (; i < groupEnd; ++i) {
-        if (pairs) pairs->reserve(gather.count()), outPairs->begin[i] = pairs->size;
         F rho(0.0f), gx(0.0f), gy(0.0f), gz(0.0f), sq(0.0f), count(0.0f);
-        gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
-          const F r = simd::sqrt(inR2);
-          const F mj = simd::select(inMask, simd::load<F>(m + inK), F(0.0f));
-          rho = simd::fma(mj, inKernel.w(r), rho);
-          // m_j grad W_ij = m_j g(r) x_ij; its squared length is (m_j g r)^2.
-          const F s = mj * inKernel.gradScale(r);
-          gx = simd::fma(s, inDx, gx);
-          gy = simd::fma(s, inDy, gy);
-          gz = simd::fma(s, inDz, gz);
-          sq = simd::fma(s * s, inR2, sq);
-          count += simd::select(inMask, F(1.0f), F(0.0f));
-          // The pair list: every neighbour but i itself (r = 0; a duplicate at r = 0 has G = 0 anyway).
-          if (pairs) {
-            const auto keep = inMask & (inR2 > F(0.0f));
-            const uint32_t at = pairs->size;
-            pairs->size += static_cast<uint32_t>(simd::compressStoreIndex(pairs->j.data() + at, keep, simd::load<F>(index + inK)));
-            simd::compressStore(pairs->gx.data() + at, keep, s * inDx);
-            simd::compressStore(pairs->gy.data() + at, keep, s * inDy);
-            simd::compressStore(pairs->gz.data() + at, keep, s * inDz);
-          }
-        });
+        float rhoAtZero = 0.0f;  // listing: the masses at r = 0 (i itself, exact duplicates), times W(0)
         if (pairs) {
-          // Pad the run to whole batches with (i, G = 0): the listed passes then need no tail mask.
-          for (; (pairs->size - outPairs->begin[i]) % simd::Traits<F>::kWidth != 0; ++pairs->size) {
-            pairs->j[pairs->size] = static_cast<int32_t>(i);
-            pairs->gx[pairs->size] = pairs->gy[pairs->size] = pairs->gz[pairs->size] = 0.0f;
+          // Listing: first compact the neighbours (~30 of ~150 packed candidates) into the list with their
+          // x_ij, then evaluate the kernel on the list alone: its square root and (cubic spline) division
+          // cost more than the distance test, and four in five candidates are not neighbours.
+          pairs->reserve(gather.count());
+          if (listedMass.size() < std::size_t(gather.count()) + 2 * W) listedMass.resize(std::size_t(gather.count()) * 2 + 2 * W);
+          const uint32_t first = pairs->size;
+          outPairs->begin[i] = first;
+          uint32_t n = first;
+          F massAtZero(0.0f);
+          gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
+            const F mj = simd::load<F>(m + inK);
+            count += simd::select(inMask, F(1.0f), F(0.0f));
+            // r = 0 (i itself; a duplicate has G = 0 too) adds to the density only, not to the list.
+            massAtZero += simd::select(inMask & (inR2 <= F(0.0f)), mj, F(0.0f));
+            const auto keep = inMask & (inR2 > F(0.0f));
+            const uint32_t at = n;
+            n += static_cast<uint32_t>(simd::compressStoreIndex(pairs->j.data() + at, keep, simd::load<F>(index + inK)));
+            simd::compressStore(pairs->gx.data() + at, keep, inDx);
+            simd::compressStore(pairs->gy.data() + at, keep, inDy);
+            simd::compressStore(pairs->gz.data() + at, keep, inDz);
+            simd::compressStore(listedMass.data() + (at - first), keep, mj);
+          });
+          // Pad the run to whole batches with (i, x_ij = 0, m = 0): the sums below and the listed passes
+          // then need no tail mask (G = 0 there; the kernel is finite at r = 0).
+          for (; (n - first) % W != 0; ++n) {
+            pairs->j[n] = static_cast<int32_t>(i);
+            pairs->gx[n] = pairs->gy[n] = pairs->gz[n] = 0.0f;
+            listedMass[n - first] = 0.0f;
           }
-          outPairs->end[i] = pairs->size;
+          pairs->size = n;
+          outPairs->end[i] = n;
+          // The kernel over the listed pairs; x_ij is overwritten by G_ij = m_j grad W_ij.
+          for (uint32_t k = first; k < n; k += W) {
+            const F dx = simd::load<F>(pairs->gx.data() + k), dy = simd::load<F>(pairs->gy.data() + k),
+                    dz = simd::load<F>(pairs->gz.data() + k);
+            const F r2 = simd::fma(dz, dz, simd::fma(dy, dy, dx * dx));
+            const F r = simd::sqrt(r2);
+            const F mj = simd::load<F>(listedMass.data() + (k - first));
+            rho = simd::fma(mj, inKernel.w(r), rho);
+            const F s = mj * inKernel.gradScale(r);
+            const F sx = s * dx, sy = s * dy, sz = s * dz;
+            gx += sx, gy += sy, gz += sz;
+            sq = simd::fma(s * s, r2, sq);
+            simd::storeU(pairs->gx.data() + k, sx);
+            simd::storeU(pairs->gy.data() + k, sy);
+            simd::storeU(pairs->gz.data() + k, sz);
+          }
+          rhoAtZero = simd::reduceAdd(massAtZero) * inKernel.w0;
+        } else {
+          gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
+            const F r = simd::sqrt(inR2);
+            const F mj = simd::select(inMask, simd::load<F>(m + inK), F(0.0f));
+            rho = simd::fma(mj, inKernel.w(r), rho);
+            // m_j grad W_ij = m_j g(r) x_ij; its squared length is (m_j g r)^2.
+            const F s = mj * inKernel.gradScale(r);
+            gx = simd::fma(s, inDx, gx);
+            gy = simd::fma(s, inDy, gy);
+            gz = simd::fma(s, inDz, gz);
+            sq = simd::fma(s * s, inR2, sq);
+            count += simd::select(inMask, F(1.0f), F(0.0f));
+          });
         }
         Vec3 wallGrad;
         const float wallRho = inWallPhi(i, wallGrad);
@@ -77,7 +114,7 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
         const float denom = dot(g, g) + simd::reduceAdd(sq);
         // A particle with no neighbours cannot be corrected by pressure: factor 0 (SPlisHSPlasH does the same).
         const float alpha = denom > 1e-6f * inV.m[i] * inV.m[i] / (inGrid.radius() * inGrid.radius()) ? 1.0f / denom : 0.0f;
-        inOut(i, simd::reduceAdd(rho) + wallRho, alpha, simd::reduceAdd(count));
+        inOut(i, simd::reduceAdd(rho) + rhoAtZero + wallRho, alpha, simd::reduceAdd(count));
       }
     }
   });
