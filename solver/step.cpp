@@ -70,7 +70,7 @@ void World::sortByCell() {
 
 void World::computeDensityPass() {
   const FluidView v = makeFluidView(m_store, m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz);
-  const WallSet walls{&m_prims, &m_wallTable, m_scene.fluid.restDensity, m_h};
+  const WallSet walls{&m_prims, &m_wallTable, m_scene.fluid.restDensity, m_h, m_store.floats(m_clearance)};
   if (m_scene.fluid.kernel == KernelType::CubicSpline) {
     computeDensity<simd::FloatW>(m_pool, m_grid, CubicSpline(m_h), walls, v);
   } else {
@@ -101,7 +101,8 @@ void World::applyNonPressureForces() {
 
 void World::collidePass(float inDt, StepStatus& ioStatus) {
   const FluidView v = makeFluidView(m_store, m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz);
-  const CollideResult c = collide(m_pool, m_prims, 0.5f * m_scene.fluid.spacing, inDt, v);
+  // The density pass of this step wrote every particle's wall clearance (no particle was added since).
+  const CollideResult c = collide(m_pool, m_prims, 0.5f * m_scene.fluid.spacing, inDt, v, m_store.floats(m_clearance));
   ioStatus.projected = c.projected;
   ioStatus.nonFinite = c.nonFinite;
   if (c.projected > 0) ioStatus.flags |= kPenetration;
@@ -241,7 +242,7 @@ StepStatus World::stepDfsph(float inMaxDt) {
   timer.lap(t.sort);
   // 2. Density and the DFSPH factor of the positions the last step reached.
   const FluidView v = makeFluidView(m_store, m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz);
-  const WallSet walls{&m_prims, &m_wallTable, m_scene.fluid.restDensity, m_h};
+  const WallSet walls{&m_prims, &m_wallTable, m_scene.fluid.restDensity, m_h, m_store.floats(m_clearance)};
   const DfsphContext ctx{m_pool, m_grid, walls, v, m_scene.fluid.kernel};
   m_dfsph->computeDensityAndFactor(ctx, m_store);
   timer.lap(t.density);

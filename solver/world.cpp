@@ -34,6 +34,7 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
   w->m_wgx = w->m_store.addColumn("wall_grad_x", ColumnKind::Float, Persistence::Scratch);
   w->m_wgy = w->m_store.addColumn("wall_grad_y", ColumnKind::Float, Persistence::Scratch);
   w->m_wgz = w->m_store.addColumn("wall_grad_z", ColumnKind::Float, Persistence::Scratch);
+  w->m_clearance = w->m_store.addColumn("wall_clearance", ColumnKind::Float, Persistence::Scratch);
   auto prims = buildPrimitives(inScene.colliders, f.spacing, w->m_h);
   if (!prims) return prims.errors();
   w->m_prims = std::move(prims.value());

@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
+#include "colliders/collider.h"
 #include "colliders/mesh_sdf.h"
+#include "core/parallel.h"
+#include "passes/wall_term.h"
 #include "io/stl_loader.h"
 #include "physics_checks.h"
 
@@ -171,6 +175,109 @@ TEST(MeshCollider, FluidDroppedIntoTheTeacupStaysInIt) {
   }
   EXPECT_LE(outside, n / 50) << outside << " of " << n << " particles splashed out of the cup";
   EXPECT_LT(w->stats().meanDensityError, 0.005f);
+}
+
+TEST(MeshSdf, FallsNoFasterThanItsBoundFromOutside) {
+  // collide skips a particle when its clearance at the step's start, less lipschitz * move + jump, still
+  // exceeds the contact distance. Walk random segments from outside points through the committed
+  // meshes' fields (as the pour builds them) and a closed cube's: while the field stays above 0, it
+  // never falls below that bound. The cube's field is a true distance within its band (its band covers
+  // its interior): its bound is sqrt 3.
+  const float s = 0.0025f, h = 2.0f * s;
+  std::vector<ColliderDesc> colliders(2);
+  colliders[0].type = colliders[1].type = ColliderType::Mesh;
+  colliders[0].file = SPH_SCENES_DIR "/meshes/teacup.stl";
+  colliders[0].thickness = 0.0025f;
+  colliders[1].file = SPH_SCENES_DIR "/meshes/teapot.stl";
+  colliders[1].thickness = 0.002f;
+  auto prims = buildPrimitives(colliders, s, h);
+  ASSERT_TRUE(prims.ok()) << prims.message();
+  const IndexedMesh cube = loadMesh(SPH_TEST_DATA_DIR "/stl/good_cube_binary.stl");
+  MeshSdf::Params cubeParams;
+  cubeParams.cellSize = 0.02f;
+  cubeParams.band = 0.6f;
+  cubeParams.shell = false;
+  auto cubeSdf = MeshSdf::build(cube, cubeParams);
+  ASSERT_TRUE(cubeSdf.ok());
+  EXPECT_NEAR(cubeSdf.value()->lipschitz(), std::sqrt(3.0f), 0.02f);
+  std::vector<const MeshSdf*> fields{prims.value()[0].mesh.get(), prims.value()[1].mesh.get(), cubeSdf.value().get()};
+  std::mt19937 rng(11);
+  for (const MeshSdf* f : fields) {
+    EXPECT_LT(f->lipschitz(), 20.0f) << "a bound this loose would make collide check every particle";
+    const Vec3 lo = f->lo(), hi = f->hi(), size = hi - lo;
+    std::uniform_real_distribution<float> u(-0.05f, 1.05f), dir(-1.0f, 1.0f);
+    const float reach = 4.0f * f->band();
+    int walked = 0, nearWall = 0;
+    while (walked < 4000) {
+      const Vec3 a{lo.x + u(rng) * size.x, lo.y + u(rng) * size.y, lo.z + u(rng) * size.z};
+      const float da = f->distanceOnly(a);
+      if (!(da > 0.0f)) continue;
+      const Vec3 step = normalize(Vec3{dir(rng), dir(rng), dir(rng)}) * (reach / 200.0f);
+      ++walked;
+      for (int k = 1; k <= 200; ++k) {
+        const Vec3 p = a + step * float(k);
+        const float d = f->distanceOnly(p);
+        if (!(d > 0.0f)) break;
+        nearWall += d < 0.5f * f->band() ? 1 : 0;
+        ASSERT_GE(d, da - f->lipschitz() * length(p - a) - f->jump() - 1e-6f)
+            << "from (" << a.x << ", " << a.y << ", " << a.z << ") at step " << k;
+      }
+    }
+    EXPECT_GT(nearWall, 1000) << "the segments must pass close to the walls";
+  }
+}
+
+TEST(MeshCollider, CollideSkipsOnlyParticlesItWouldLeaveAlone) {
+  // The pour's solids (table, teacup, teapot). Particles anywhere around the cup, at up to 2 m/s, take a
+  // 2 ms step; collide with the clearances the density pass would have written must leave every
+  // particle exactly where collide without them does.
+  const float s = 0.0025f, h = 2.0f * s, dt = 0.002f;
+  std::vector<ColliderDesc> colliders(3);
+  colliders[0] = test::ground(0.0f);
+  colliders[1].type = colliders[2].type = ColliderType::Mesh;
+  colliders[1].file = SPH_SCENES_DIR "/meshes/teacup.stl";
+  colliders[1].thickness = 0.0025f;
+  colliders[2].file = SPH_SCENES_DIR "/meshes/teapot.stl";
+  colliders[2].thickness = 0.002f;
+  colliders[2].position = {-0.115f, 0.0f, 0.075f};
+  auto prims = buildPrimitives(colliders, s, h);
+  ASSERT_TRUE(prims.ok()) << prims.message();
+  const WallKernelTable table(KernelType::CubicSpline, h, s);
+  constexpr uint32_t n = 20000;
+  std::vector<std::vector<float>> cols(16, std::vector<float>(n + 64, 0.0f));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> ux(-0.05f, 0.05f), uz(-0.002f, 0.09f), uv(-1.2f, 1.2f);
+  std::vector<float> clearance(n);
+  const WallSet walls{&prims.value(), &table, 1000.0f, h, clearance.data()};
+  for (uint32_t i = 0; i < n;) {
+    const float x = ux(rng), y = ux(rng), z = uz(rng);
+    float c;
+    Vec3 g;
+    wallTerm(walls, x, y, z, g, c);
+    if (c < 0.5f * s) continue;  // the last step's collide left every particle s/2 clear
+    cols[0][i] = x, cols[1][i] = y, cols[2][i] = z, clearance[i] = c;
+    cols[3][i] = uv(rng), cols[4][i] = uv(rng), cols[5][i] = uv(rng);
+    ++i;
+  }
+  auto view = [&](std::vector<std::vector<float>>& c) {
+    FluidView v{};
+    v.n = n;
+    v.x = c[0].data(), v.y = c[1].data(), v.z = c[2].data(), v.vx = c[3].data(), v.vy = c[4].data(), v.vz = c[5].data();
+    v.ax = c[6].data(), v.ay = c[7].data(), v.az = c[8].data(), v.rho = c[9].data(), v.p = c[10].data();
+    v.m = c[11].data(), v.pOverRho2 = c[12].data(), v.vol = c[13].data(), v.wgx = c[14].data(), v.wgy = c[15].data();
+    v.wgz = c[15].data();
+    return v;
+  };
+  TaskPool pool(2);
+  auto skipped = cols, full = cols;
+  integratePosition(pool, view(skipped), dt);
+  integratePosition(pool, view(full), dt);
+  const CollideResult a = collide(pool, prims.value(), 0.5f * s, dt, view(skipped), clearance.data());
+  const CollideResult b = collide(pool, prims.value(), 0.5f * s, dt, view(full), nullptr);
+  EXPECT_EQ(a.projected, b.projected);
+  EXPECT_GT(b.projected, n / 100) << "enough particles must reach a wall for the comparison to mean something";
+  for (int c = 0; c < 6; ++c)
+    for (uint32_t i = 0; i < n; ++i) ASSERT_EQ(skipped[c][i], full[c][i]) << "column " << c << ", particle " << i;
 }
 
 }  // namespace

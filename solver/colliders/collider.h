@@ -55,6 +55,11 @@ struct Primitive {
   /// The walls near a point as separate planar pieces, for the density term's corner rule: inside the
   /// open box's cavity its five inner faces, otherwise the single distance(). Returns the count (<= 5).
   int walls(float inX, float inY, float inZ, float* outD, Vec3* outN) const;
+  /// How far the signed distance can fall along a move of length l from outside the solid, while it
+  /// stays positive: at most lipschitz() l + jump() (1 and 0 for the analytic solids, the sampled
+  /// field's own bound for a mesh).
+  float lipschitz() const { return kind == Kind::Mesh ? mesh->lipschitz() : 1.0f; }
+  float jump() const { return kind == Kind::Mesh ? mesh->jump() : 0.0f; }
 };
 
 /// Phi(d) and Phi'(d) for 0 <= d <= h, tabulated once from the scene's kernel and particle spacing.

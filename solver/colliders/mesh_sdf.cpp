@@ -95,7 +95,36 @@ Result<std::shared_ptr<const MeshSdf>> MeshSdf::build(const IndexedMesh& inMesh,
     for (std::size_t i = 0; i < dist.size(); ++i) dist[i] *= sign[i];
   }
   sdf->m_d = std::move(dist);
+  sdf->measureBounds();
   return std::shared_ptr<const MeshSdf>(std::move(sdf));
+}
+
+void MeshSdf::measureBounds() {
+  // Within a cell the trilinear field's partial derivative along an axis is a blend of the cell's four
+  // node differences along it, so |grad d| <= sqrt(3) max |edge difference| / cell there. Only cells with
+  // a node outside (d > 0) count: a point where d > 0 lies in such a cell (d is a blend of the nodes), so
+  // a path that starts outside cannot fall faster than this before it reaches d = 0. Such cells include
+  // any the field wrongly reads as outside: the interior of a watertight solid deeper than the band
+  // (+band), and where two closed parts overlap, as the teacup's handle and wall do, nodes near the
+  // buried surface (slopes of 5.6 there, measured, against 1.0 elsewhere); the bound stays exact there.
+  float maxStep = 0.0f, border = 0.0f;
+  for (int k = 0; k + 1 < m_nz; ++k)
+    for (int j = 0; j + 1 < m_ny; ++j)
+      for (int i = 0; i + 1 < m_nx; ++i) {
+        float c[8], top = -1e30f;
+        for (int n = 0; n < 8; ++n) top = std::max(top, c[n] = node(i + (n & 1), j + ((n >> 1) & 1), k + (n >> 2)));
+        if (!(top > 0.0f)) continue;
+        for (int n = 0; n < 8; ++n)
+          for (int axis = 1; axis <= 4; axis <<= 1)
+            if (!(n & axis)) maxStep = std::max(maxStep, std::abs(c[n | axis] - c[n]));
+      }
+  for (int k = 0; k < m_nz; ++k)
+    for (int j = 0; j < m_ny; ++j)
+      for (int i = 0; i < m_nx; ++i)
+        if (i == 0 || j == 0 || k == 0 || i == m_nx - 1 || j == m_ny - 1 || k == m_nz - 1)
+          border = std::max(border, std::abs(m_band - node(i, j, k)));
+  m_lipschitz = std::sqrt(3.0f) * maxStep / m_cell;
+  m_jump = border;
 }
 
 float MeshSdf::trilinear(Vec3 inP) const {

@@ -36,15 +36,23 @@ class MeshSdf {
   /// The distance alone (one trilinear sample).
   float distanceOnly(Vec3 inP) const;
   float band() const { return m_band; }
+  /// How fast the sampled distance can fall along a path that starts outside the solid: by at most
+  /// lipschitz() per metre while it stays above 0, plus jump() once where the path leaves the grid (the
+  /// step between the border nodes and the band returned outside it). lipschitz is sqrt 3 times the
+  /// largest node difference per cell over the cells with a node outside; about sqrt 3 for a true
+  /// distance field within its band.
+  float lipschitz() const { return m_lipschitz; }
+  float jump() const { return m_jump; }
   Vec3 lo() const { return m_origin; }
   Vec3 hi() const { return m_origin + Vec3{float(m_nx - 1), float(m_ny - 1), float(m_nz - 1)} * m_cell; }
 
  private:
   float node(int inI, int inJ, int inK) const { return m_d[(std::size_t(inK) * m_ny + inJ) * m_nx + inI]; }
   float trilinear(Vec3 inP) const;
+  void measureBounds();
 
   Vec3 m_origin;
-  float m_cell = 1.0f, m_band = 0.0f, m_offset = 0.0f;
+  float m_cell = 1.0f, m_band = 0.0f, m_offset = 0.0f, m_lipschitz = 0.0f, m_jump = 0.0f;
   int m_nx = 0, m_ny = 0, m_nz = 0;
   std::vector<float> m_d;
 };

@@ -14,7 +14,9 @@ void computeDensity(const TaskPool& inPool, const CellGrid& inGrid, const K& inK
                     const FluidView& ioV) {
   auto finish = [&](uint32_t inI, F inSum) {
     Vec3 grad;
-    const float phi = wallTerm(inWalls, ioV.x[inI], ioV.y[inI], ioV.z[inI], grad);
+    float clearance;
+    const float phi = wallTerm(inWalls, ioV.x[inI], ioV.y[inI], ioV.z[inI], grad, clearance);
+    if (inWalls.clearance) inWalls.clearance[inI] = clearance;
     ioV.rho[inI] = simd::reduceAdd(inSum) + inWalls.rho0 * phi;
     ioV.wgx[inI] = grad.x;
     ioV.wgy[inI] = grad.y;
@@ -170,8 +172,12 @@ void integratePosition(const TaskPool& inPool, const FluidView& ioV, float inDt)
 }
 
 CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPrims, float inRadius, float inDt,
-                      const FluidView& ioV) {
+                      const FluidView& ioV, const float* inClearance) {
   constexpr uint32_t kBlock = 512;
+  // A particle's distance to any solid falls by at most lipschitz * |move| + jump over the step's move
+  // |x_end - x_start| = dt |v| (the positions moved only by integratePosition since the density pass).
+  float lipschitz = 0.0f, jump = 0.0f;
+  for (const Primitive& p : inPrims) lipschitz = std::max(lipschitz, p.lipschitz()), jump = std::max(jump, p.jump());
   std::vector<CollideResult> blocks(TaskPool::blockCount(ioV.n, kBlock));
   inPool.parallelFor(ioV.n, kBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     CollideResult r;
@@ -197,6 +203,13 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
             std::isfinite(ioV.vx[i]) && std::isfinite(ioV.vy[i]) && std::isfinite(ioV.vz[i]))) {
         ++r.nonFinite;
         continue;
+      }
+      if (inClearance) {
+        // Clear of every wall after the whole move, with a margin for the rounding of x + dt v and of the
+        // fields' own sampling (a few float ulps of the coordinates).
+        const float move = inDt * std::sqrt(ioV.vx[i] * ioV.vx[i] + ioV.vy[i] * ioV.vy[i] + ioV.vz[i] * ioV.vz[i]);
+        const float rounding = 1e-6f * (std::abs(ioV.x[i]) + std::abs(ioV.y[i]) + std::abs(ioV.z[i])) + 1e-4f * inRadius;
+        if (inClearance[i] - lipschitz * move * 1.001f - jump - rounding > inRadius) continue;
       }
       bool moved = false;
       // The first loop's mesh distances, for the first sweep while the particle has not moved (the same

@@ -30,6 +30,7 @@ struct WallSet {
   const WallKernelTable* table = nullptr;
   float rho0 = 1000.0f;
   float h = 0.0f;
+  float* clearance = nullptr;  ///< when set, the density pass writes each particle's wall clearance
 };
 
 template <class F, class K>
@@ -61,7 +62,9 @@ struct CollideResult {
 };
 /// Keeps every particle centre at least inRadius (the particle radius, s / 2) outside every solid; a
 /// particle that entered a solid during the step of inDt is first moved back along its path.
+/// inClearance (or null): each particle's wall clearance where the step began (the density pass's), so
+/// that a particle whose move of inDt |v| cannot have brought it within inRadius of a solid is skipped.
 CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPrims, float inRadius, float inDt,
-                      const FluidView& ioV);
+                      const FluidView& ioV, const float* inClearance = nullptr);
 
 }  // namespace sph

@@ -11,8 +11,11 @@ namespace sph {
 /// *not* left free by any of them, Phi = 1 - prod_k (1 - Phi_k): exact for one wall and for two or three
 /// perpendicular walls through the particle (3/4, 7/8), where a plain sum would count the corner region
 /// twice and over-press fluid along edges, which then climbs them.
-inline float wallTerm(const WallSet& inWalls, float inX, float inY, float inZ, Vec3& outGrad) {
+/// outClearance: the distance to the nearest solid (to the nearest of the open box's inner faces inside
+/// it), 1e30 without solids; collide uses it to skip particles that cannot have reached a wall.
+inline float wallTerm(const WallSet& inWalls, float inX, float inY, float inZ, Vec3& outGrad, float& outClearance) {
   outGrad = {0, 0, 0};
+  outClearance = 1e30f;
   if (inWalls.prims == nullptr) return 0.0f;
   constexpr int kMaxNear = 16;
   float phis[kMaxNear];
@@ -24,6 +27,7 @@ inline float wallTerm(const WallSet& inWalls, float inX, float inY, float inZ, V
     Vec3 n[5];
     const int count = p.walls(inX, inY, inZ, d, n);
     for (int k = 0; k < count; ++k) {
+      outClearance = std::min(outClearance, d[k]);
       if (d[k] >= inWalls.h || near == kMaxNear) continue;
       const float dc = std::max(d[k], 0.0f);
       phis[near] = inWalls.table->phi(dc);

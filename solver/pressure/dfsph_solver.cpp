@@ -29,7 +29,9 @@ void DfsphSolver::computeDensityAndFactor(const DfsphContext& inCtx, ParticleSto
   const WallSet& walls = inCtx.walls;
   auto wall = [&](uint32_t inI, Vec3& outGrad) {
     Vec3 grad;
-    const float phi = wallTerm(walls, v.x[inI], v.y[inI], v.z[inI], grad);
+    float clearance;
+    const float phi = wallTerm(walls, v.x[inI], v.y[inI], v.z[inI], grad, clearance);
+    if (walls.clearance) walls.clearance[inI] = clearance;
     v.wgx[inI] = grad.x;
     v.wgy[inI] = grad.y;
     v.wgz[inI] = grad.z;

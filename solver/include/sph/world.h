@@ -100,6 +100,7 @@ class World {
   std::vector<Emitter> m_emitters;
   uint32_t m_nextId = 0;
   ColumnId m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz;
+  ColumnId m_clearance;  // wall clearance at the density pass, for collide's skip (scratch, per step)
   float m_h = 0, m_cs = 0, m_tait = 0, m_lastDt = 0;
   double m_time = 0;
   uint64_t m_steps = 0;
