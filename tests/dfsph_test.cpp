@@ -107,9 +107,8 @@ TEST(Dfsph, FrameTimesAreReachedWithoutACascadeOfHalvings) {
   auto w = make(scene);
   const uint32_t n = w->particles().size();
   const double budget = energyBudget(*w, 0.0f);
-  int frames = 0;
   for (double fps : {30.0, 24.0, 29.97, 60.0, 47.0}) {
-    for (int f = 0; f < 8; ++f, ++frames) {
+    for (int f = 0; f < 8; ++f) {
       const double to = w->time() + 1.0 / fps;
       const StepStatus s = w->advanceTo(to);  // dt, stableDt: the landing step's
       EXPECT_NEAR(w->time(), to, 1e-9);
@@ -117,7 +116,6 @@ TEST(Dfsph, FrameTimesAreReachedWithoutACascadeOfHalvings) {
           << fps << " fps, frame " << f << ": landed with a " << s.dt << " s step";
     }
   }
-  EXPECT_EQ(frames, 40);
   expectSane(*w, n, budget);
 }
 
