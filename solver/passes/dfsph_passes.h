@@ -44,6 +44,15 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
       const float* index = gather.col(1);
       for (; i < groupEnd; ++i) {
         F rho(0.0f), gx(0.0f), gy(0.0f), gz(0.0f), sq(0.0f), count(0.0f);
+        // The kernel's share of one batch of pairs: adds m_j W to rho and (m_j g r)^2 to sq, and returns
+        // s = m_j g(r), so that m_j grad W_ij = s x_ij.
+        auto kernelSums = [&](F inMj, F inR2) {
+          const F r = simd::sqrt(inR2);
+          rho = simd::fma(inMj, inKernel.w(r), rho);
+          const F s = inMj * inKernel.gradScale(r);
+          sq = simd::fma(s * s, inR2, sq);
+          return s;
+        };
         float rhoAtZero = 0.0f;  // listing: the masses at r = 0 (i itself, exact duplicates), times W(0)
         if (pairs) {
           // Listing: first compact the neighbours (~30 of ~150 packed candidates) into the list with their
@@ -81,14 +90,9 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
           for (uint32_t k = first; k < n; k += W) {
             const F dx = simd::load<F>(pairs->gx.data() + k), dy = simd::load<F>(pairs->gy.data() + k),
                     dz = simd::load<F>(pairs->gz.data() + k);
-            const F r2 = simd::fma(dz, dz, simd::fma(dy, dy, dx * dx));
-            const F r = simd::sqrt(r2);
-            const F mj = simd::load<F>(listedMass.data() + (k - first));
-            rho = simd::fma(mj, inKernel.w(r), rho);
-            const F s = mj * inKernel.gradScale(r);
+            const F s = kernelSums(simd::load<F>(listedMass.data() + (k - first)), simd::fma(dz, dz, simd::fma(dy, dy, dx * dx)));
             const F sx = s * dx, sy = s * dy, sz = s * dz;
             gx += sx, gy += sy, gz += sz;
-            sq = simd::fma(s * s, r2, sq);
             simd::storeU(pairs->gx.data() + k, sx);
             simd::storeU(pairs->gy.data() + k, sy);
             simd::storeU(pairs->gz.data() + k, sz);
@@ -96,15 +100,10 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
           rhoAtZero = simd::reduceAdd(massAtZero) * inKernel.w0;
         } else {
           gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
-            const F r = simd::sqrt(inR2);
-            const F mj = simd::select(inMask, simd::load<F>(m + inK), F(0.0f));
-            rho = simd::fma(mj, inKernel.w(r), rho);
-            // m_j grad W_ij = m_j g(r) x_ij; its squared length is (m_j g r)^2.
-            const F s = mj * inKernel.gradScale(r);
+            const F s = kernelSums(simd::select(inMask, simd::load<F>(m + inK), F(0.0f)), inR2);
             gx = simd::fma(s, inDx, gx);
             gy = simd::fma(s, inDy, gy);
             gz = simd::fma(s, inDz, gz);
-            sq = simd::fma(s * s, inR2, sq);
             count += simd::select(inMask, F(1.0f), F(0.0f));
           });
         }
