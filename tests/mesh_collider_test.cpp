@@ -52,6 +52,61 @@ TEST(MeshSdf, ClosedCubeIsSignedWithOutwardNormals) {
   EXPECT_GE(sdf.value()->distance({NAN, 0, 0}, n), p.band);
 }
 
+// An axis-aligned box as a closed mesh of 12 triangles, facing outward (or inward when inInsideOut).
+void addBox(IndexedMesh& ioMesh, Vec3 inLo, Vec3 inHi, bool inInsideOut = false) {
+  const uint32_t base = static_cast<uint32_t>(ioMesh.positions.size());
+  for (int c = 0; c < 8; ++c)
+    ioMesh.positions.push_back({c & 1 ? inHi.x : inLo.x, c & 2 ? inHi.y : inLo.y, c & 4 ? inHi.z : inLo.z});
+  // Corners by bits (x = 1, y = 2, z = 4); each face's quad counter-clockwise seen from outside.
+  const uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    const uint32_t tris[2][3] = {{q[0], q[1], q[2]}, {q[0], q[2], q[3]}};
+    for (const auto& t : tris) {
+      if (inInsideOut) ioMesh.indices.insert(ioMesh.indices.end(), {base + t[0], base + t[2], base + t[1]});
+      else ioMesh.indices.insert(ioMesh.indices.end(), {base + t[0], base + t[1], base + t[2]});
+    }
+  }
+}
+
+// Inside a closed mesh is decided by winding number, not by the facing of the nearest triangle. Two
+// overlapping boxes (a union, as the teacup's handle buried in its wall is): near a buried face the
+// nearest triangle faces the point, so its facing said "outside" and left a pocket inside the solid.
+// Also: a solid deeper than the band is inside all through, and an inside-out box is still a solid.
+TEST(MeshSdf, ClosedPartsAreInsideByWindingNumber) {
+  IndexedMesh pair;
+  addBox(pair, {0, 0, 0}, {1, 1, 1});
+  addBox(pair, {0.5f, 0.25f, 0.25f}, {1.5f, 0.75f, 0.75f});
+  ASSERT_TRUE(isWatertight(pair));
+  MeshSdf::Params p;
+  p.cellSize = 0.02f;
+  p.band = 0.2f;
+  p.shell = false;
+  auto sdf = MeshSdf::build(pair, p);
+  ASSERT_TRUE(sdf.ok()) << sdf.message();
+  // Through the overlap along x at y = z = 0.5: inside from 0 to 1.5 without a gap, and the buried faces
+  // (x = 0.5 of the second box, x = 1 of the first) leave no positive reading near them.
+  int inside = 0;
+  for (float x = 0.03f; x < 1.47f; x += 0.01f) {
+    const float d = sdf.value()->distanceOnly({x, 0.5f, 0.5f});
+    ASSERT_LT(d, 0.0f) << "inside the union at x = " << x;
+    ++inside;
+  }
+  EXPECT_GT(inside, 140);
+  // Outside the union the distance is to its surface: above the second box's top face, and beside it.
+  EXPECT_NEAR(sdf.value()->distanceOnly({1.25f, 0.5f, 0.85f}), 0.1f, 0.005f);
+  EXPECT_NEAR(sdf.value()->distanceOnly({1.6f, 0.5f, 0.5f}), 0.1f, 0.005f);
+  EXPECT_NEAR(sdf.value()->lipschitz(), std::sqrt(3.0f), 0.02f) << "no pocket steepens the field";
+  // The first box's centre lies 0.5 deep, beyond the band of 0.2: inside, the band's depth.
+  EXPECT_NEAR(sdf.value()->distanceOnly({0.3f, 0.5f, 0.5f}), -0.2f, 1e-6f);
+
+  IndexedMesh flipped;
+  addBox(flipped, {0, 0, 0}, {1, 1, 1}, true);
+  auto flippedSdf = MeshSdf::build(flipped, p);
+  ASSERT_TRUE(flippedSdf.ok());
+  EXPECT_NEAR(flippedSdf.value()->distanceOnly({0.9f, 0.5f, 0.5f}), -0.1f, 0.005f) << "inside-out is still solid";
+  EXPECT_NEAR(flippedSdf.value()->distanceOnly({1.1f, 0.5f, 0.5f}), 0.1f, 0.005f);
+}
+
 TEST(MeshSdf, OpenMeshIsAShellOfItsThickness) {
   const IndexedMesh open = loadMesh(SPH_TEST_DATA_DIR "/stl/good_open.stl");
   ASSERT_FALSE(isWatertight(open));
@@ -203,7 +258,9 @@ TEST(MeshSdf, FallsNoFasterThanItsBoundFromOutside) {
   std::vector<const MeshSdf*> fields{prims.value()[0].mesh.get(), prims.value()[1].mesh.get(), cubeSdf.value().get()};
   std::mt19937 rng(11);
   for (const MeshSdf* f : fields) {
-    EXPECT_LT(f->lipschitz(), 20.0f) << "a bound this loose would make collide check every particle";
+    // Closed or shell, the fields are distances: no pocket inside a solid steepens them (the teacup's
+    // handle overlaps its wall; before the winding-number sign its bound was 9.75).
+    EXPECT_LT(f->lipschitz(), 1.8f) << "a looser bound makes collide check more particles";
     const Vec3 lo = f->lo(), hi = f->hi(), size = hi - lo;
     std::uniform_real_distribution<float> u(-0.05f, 1.05f), dir(-1.0f, 1.0f);
     const float reach = 4.0f * f->band();

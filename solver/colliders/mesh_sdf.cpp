@@ -3,12 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace sph {
 namespace {
-
-Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
 
 /// Closest point on triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, sec. 5.1.5).
 Vec3 closestOnTriangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
@@ -29,6 +29,59 @@ Vec3 closestOnTriangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c) {
   if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
   const float denom = 1.0f / (va + vb + vc);
   return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+/// Which grid nodes lie inside a closed mesh, by winding number along each grid line in x (the node
+/// lines at y_j, z_k): a triangle whose yz-projection holds the line adds +1 past its crossing where
+/// its normal faces -x (the line enters the solid there) and -1 where it faces +x. A node is inside
+/// where the count is not zero. Unlike the nearest triangle's facing this holds for any union of
+/// closed parts, including overlapping ones (the teacup's handle is half buried in its wall, where
+/// the facing of the buried surface read as outside), for solids deeper than the band, and for
+/// inside-out meshes. The line is offset from the nodes by a tiny, generic amount so that it never
+/// passes exactly through an edge or vertex shared by triangles (each crossing is counted once).
+std::vector<uint8_t> insideByWinding(const IndexedMesh& inMesh, Vec3 inOrigin, float inCell, int inNx, int inNy,
+                                     int inNz) {
+  struct Crossing {
+    float x;
+    int8_t turn;
+  };
+  std::vector<std::vector<Crossing>> lines(std::size_t(inNy) * inNz);
+  const double oy = inOrigin.y + 1.41421356e-4 * inCell, oz = inOrigin.z + 1.73205081e-4 * inCell;
+  for (uint32_t t = 0; t < inMesh.triangles(); ++t) {
+    const Vec3 a = inMesh.positions[inMesh.indices[3 * t]], b = inMesh.positions[inMesh.indices[3 * t + 1]],
+               c = inMesh.positions[inMesh.indices[3 * t + 2]];
+    // Twice the signed area of the yz-projection: the normal's x component.
+    const double area = (double(b.y) - a.y) * (double(c.z) - a.z) - (double(b.z) - a.z) * (double(c.y) - a.y);
+    if (area == 0.0) continue;
+    const int j0 = std::max(0, int(std::ceil((std::min({a.y, b.y, c.y}) - oy) / inCell)));
+    const int j1 = std::min(inNy - 1, int(std::floor((std::max({a.y, b.y, c.y}) - oy) / inCell)));
+    const int k0 = std::max(0, int(std::ceil((std::min({a.z, b.z, c.z}) - oz) / inCell)));
+    const int k1 = std::min(inNz - 1, int(std::floor((std::max({a.z, b.z, c.z}) - oz) / inCell)));
+    for (int k = k0; k <= k1; ++k)
+      for (int j = j0; j <= j1; ++j) {
+        const double y = oy + double(j) * inCell, z = oz + double(k) * inCell;
+        // Barycentric weights of (y, z) in the projected triangle; all of one sign inside.
+        const double wa = ((double(b.y) - y) * (double(c.z) - z) - (double(b.z) - z) * (double(c.y) - y)) / area;
+        const double wb = ((double(c.y) - y) * (double(a.z) - z) - (double(c.z) - z) * (double(a.y) - y)) / area;
+        const double wc = 1.0 - wa - wb;
+        if (wa < 0.0 || wb < 0.0 || wc < 0.0) continue;
+        lines[std::size_t(k) * inNy + j].push_back({float(wa * a.x + wb * b.x + wc * c.x), int8_t(area > 0.0 ? -1 : 1)});
+      }
+  }
+  std::vector<uint8_t> inside(std::size_t(inNx) * inNy * inNz, 0);
+  for (std::size_t line = 0; line < lines.size(); ++line) {
+    std::vector<Crossing>& cs = lines[line];
+    if (cs.empty()) continue;
+    std::sort(cs.begin(), cs.end(), [](const Crossing& l, const Crossing& r) { return l.x < r.x; });
+    int winding = 0;
+    std::size_t next = 0;
+    for (int i = 0; i < inNx; ++i) {
+      const float x = inOrigin.x + float(i) * inCell;
+      while (next < cs.size() && cs[next].x < x) winding += cs[next++].turn;
+      inside[line * inNx + i] = winding != 0 ? 1 : 0;
+    }
+  }
+  return inside;
 }
 
 }  // namespace
@@ -55,13 +108,11 @@ Result<std::shared_ptr<const MeshSdf>> MeshSdf::build(const IndexedMesh& inMesh,
   sdf->m_ny = int(std::ceil(ext.y / inParams.cellSize)) + 1;
   sdf->m_nz = int(std::ceil(ext.z / inParams.cellSize)) + 1;
   std::vector<float> dist(std::size_t(sdf->m_nx) * sdf->m_ny * sdf->m_nz, inParams.band);
-  std::vector<float> sign(dist.size(), 1.0f), align(dist.size(), 0.0f);
   const float h = inParams.cellSize;
-  // Each triangle writes the exact distance into the nodes of its band box; the nearest triangle wins.
+  // Each triangle writes the exact (unsigned) distance into the nodes of its band box; the nearest wins.
   for (uint32_t t = 0; t < inMesh.triangles(); ++t) {
     const Vec3 a = inMesh.positions[inMesh.indices[3 * t]], b = inMesh.positions[inMesh.indices[3 * t + 1]],
                c = inMesh.positions[inMesh.indices[3 * t + 2]];
-    const Vec3 n = normalize(cross(b - a, c - a));
     const Vec3 tlo{std::min({a.x, b.x, c.x}) - inParams.band, std::min({a.y, b.y, c.y}) - inParams.band,
                    std::min({a.z, b.z, c.z}) - inParams.band};
     const Vec3 thi{std::max({a.x, b.x, c.x}) + inParams.band, std::max({a.y, b.y, c.y}) + inParams.band,
@@ -73,26 +124,19 @@ Result<std::shared_ptr<const MeshSdf>> MeshSdf::build(const IndexedMesh& inMesh,
       for (int j = j0; j <= j1; ++j)
         for (int i = i0; i <= i1; ++i) {
           const Vec3 p = sdf->m_origin + Vec3{float(i), float(j), float(k)} * h;
-          const Vec3 q = closestOnTriangle(p, a, b, c);
-          const float d = length(p - q);
-          const std::size_t idx = (std::size_t(k) * sdf->m_ny + j) * sdf->m_nx + i;
-          // The sign comes from the nearest triangle's facing. Where the nearest point is on an edge or
-          // vertex several triangles tie, and at a convex edge the less aligned one gives the wrong sign
-          // (a phantom solid just outside the cup's rim, which flung fluid up, measured): among ties the
-          // triangle whose plane faces the point most squarely decides.
-          const float cosine = d > 0.0f ? dot(p - q, n) / d : 1.0f;
-          const float tie = 1e-4f * inParams.cellSize;
-          if (d < dist[idx] - tie || (d <= dist[idx] + tie && std::abs(cosine) > align[idx])) {
-            dist[idx] = std::min(d, dist[idx]);
-            sign[idx] = cosine >= 0.0f ? 1.0f : -1.0f;
-            align[idx] = std::abs(cosine);
-          }
+          float& d = dist[(std::size_t(k) * sdf->m_ny + j) * sdf->m_nx + i];
+          d = std::min(d, length(p - closestOnTriangle(p, a, b, c)));
         }
   }
   if (inParams.shell) {
     for (float& d : dist) d = d - 0.5f * inParams.thickness;
   } else {
-    for (std::size_t i = 0; i < dist.size(); ++i) dist[i] *= sign[i];
+    // Outside a closed part no buried surface is nearer than the union's own (the segment to a buried
+    // point crosses the union's boundary first), so the unsigned distance is exact there; inside, it may
+    // be to a buried surface, shorter than the true depth but of the right sign.
+    const std::vector<uint8_t> inside = insideByWinding(inMesh, sdf->m_origin, h, sdf->m_nx, sdf->m_ny, sdf->m_nz);
+    for (std::size_t i = 0; i < dist.size(); ++i)
+      if (inside[i]) dist[i] = -dist[i];
   }
   sdf->m_d = std::move(dist);
   sdf->measureBounds();
@@ -103,10 +147,8 @@ void MeshSdf::measureBounds() {
   // Within a cell the trilinear field's partial derivative along an axis is a blend of the cell's four
   // node differences along it, so |grad d| <= sqrt(3) max |edge difference| / cell there. Only cells with
   // a node outside (d > 0) count: a point where d > 0 lies in such a cell (d is a blend of the nodes), so
-  // a path that starts outside cannot fall faster than this before it reaches d = 0. Such cells include
-  // any the field wrongly reads as outside: the interior of a watertight solid deeper than the band
-  // (+band), and where two closed parts overlap, as the teacup's handle and wall do, nodes near the
-  // buried surface (slopes of 5.6 there, measured, against 1.0 elsewhere); the bound stays exact there.
+  // a path that starts outside cannot fall faster than this before it reaches d = 0. For a closed mesh
+  // this is about sqrt 3 (a true distance); a shell's field is one too, less its half thickness.
   float maxStep = 0.0f, border = 0.0f;
   for (int k = 0; k + 1 < m_nz; ++k)
     for (int j = 0; j + 1 < m_ny; ++j)
