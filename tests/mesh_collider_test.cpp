@@ -232,6 +232,41 @@ TEST(MeshCollider, FluidDroppedIntoTheTeacupStaysInIt) {
   EXPECT_LT(w->stats().meanDensityError, 0.005f);
 }
 
+// Tea settling in the teacup (DFSPH, 2.5 mm, the pour's settings): the particles in the cup's concave
+// floor ring stay near rest density. The most compressed particle, averaged over the frames from 1.0 to
+// 1.5 s: 5.2 % over rest density with the normal taken as central differences of the interpolated
+// distance half a cell apart (before the tenth session), 3.2 % with the nodes' gradients blended (two
+// cells wide); AVX2 build, measured.
+TEST(MeshCollider, HeavyTeaAtRestInTheCupHasNoCompressedFloorRing) {
+  SceneDesc scene = test::blockScene({-0.02f, -0.02f, 0.0075f}, {0.02f, 0.02f, 0.045f}, 0.0025f);
+  scene.solver.type = SolverType::Dfsph;
+  scene.solver.maxTimeStep = 0.002f;
+  ColliderDesc cup;
+  cup.type = ColliderType::Mesh;
+  cup.file = SPH_SCENES_DIR "/meshes/teacup.stl";
+  cup.thickness = 0.0025f;
+  cup.friction = 0.05f;
+  cup.rotationAxis = {0, 0, 1};
+  cup.rotationDegrees = 90.0f;
+  scene.colliders.push_back(test::ground(0.0f));
+  scene.colliders.push_back(cup);
+  scene.effects.push_back({"viscosity", {{"nu", 1e-4f}}});
+  auto w = test::make(scene);
+  ASSERT_TRUE(w);
+  const uint32_t n = w->particles().size();
+  const double budget = test::energyBudget(*w, 0.0f);
+  double sum = 0.0;  // of each frame's most compressed particle, from 1.0 to 1.5 s (16 frames)
+  for (int frame = 1; frame <= 45; ++frame) {
+    const StepStatus st = w->advanceTo(frame / 30.0);
+    ASSERT_EQ(st.flags & kNonFinite, 0u);
+    test::expectSane(*w, n, budget);
+    if (frame >= 30) sum += w->stats().maxDensityError;
+  }
+  EXPECT_LT(sum / 16.0, 0.04) << "the most compressed particle, averaged over the frames from 1.0 to 1.5 s";
+  EXPECT_LT(w->stats().meanDensityError, 0.002f);
+  EXPECT_LT(w->stats().maxSpeed, 0.1f) << "at rest";
+}
+
 TEST(MeshSdf, FallsNoFasterThanItsBoundFromOutside) {
   // collide skips a particle when its clearance at the step's start, less lipschitz * move + jump, still
   // exceeds the contact distance. Walk random segments from outside points through the committed

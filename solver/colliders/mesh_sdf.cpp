@@ -138,6 +138,19 @@ Result<std::shared_ptr<const MeshSdf>> MeshSdf::build(const IndexedMesh& inMesh,
     for (std::size_t i = 0; i < dist.size(); ++i)
       if (inside[i]) dist[i] = -dist[i];
   }
+  // The normal field: the distance's gradient at each node by central differences over two cells
+  // (one-sided at the grid's border), blended where it is sampled.
+  {
+    const int nx = sdf->m_nx, ny = sdf->m_ny, nz = sdf->m_nz;
+    auto at = [&](int i, int j, int k) { return dist[(std::size_t(k) * ny + j) * nx + i]; };
+    sdf->m_n.resize(dist.size());
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i)
+          sdf->m_n[(std::size_t(k) * ny + j) * nx + i] = {at(std::min(i + 1, nx - 1), j, k) - at(std::max(i - 1, 0), j, k),
+                                                         at(i, std::min(j + 1, ny - 1), k) - at(i, std::max(j - 1, 0), k),
+                                                         at(i, j, std::min(k + 1, nz - 1)) - at(i, j, std::max(k - 1, 0))};
+  }
   sdf->m_d = std::move(dist);
   sdf->measureBounds();
   return std::shared_ptr<const MeshSdf>(std::move(sdf));
@@ -169,23 +182,30 @@ void MeshSdf::measureBounds() {
   m_jump = border;
 }
 
-float MeshSdf::trilinear(Vec3 inP) const {
+MeshSdf::Cell MeshSdf::locate(Vec3 inP) const {
   const float fx = (inP.x - m_origin.x) / m_cell, fy = (inP.y - m_origin.y) / m_cell, fz = (inP.z - m_origin.z) / m_cell;
   const int i = std::clamp(int(std::floor(fx)), 0, m_nx - 2), j = std::clamp(int(std::floor(fy)), 0, m_ny - 2),
             k = std::clamp(int(std::floor(fz)), 0, m_nz - 2);
-  const float u = std::clamp(fx - float(i), 0.0f, 1.0f), v = std::clamp(fy - float(j), 0.0f, 1.0f),
-              w = std::clamp(fz - float(k), 0.0f, 1.0f);
-  const float c00 = node(i, j, k) * (1 - u) + node(i + 1, j, k) * u;
-  const float c10 = node(i, j + 1, k) * (1 - u) + node(i + 1, j + 1, k) * u;
-  const float c01 = node(i, j, k + 1) * (1 - u) + node(i + 1, j, k + 1) * u;
-  const float c11 = node(i, j + 1, k + 1) * (1 - u) + node(i + 1, j + 1, k + 1) * u;
+  return {(std::size_t(k) * m_ny + j) * m_nx + i, std::clamp(fx - float(i), 0.0f, 1.0f),
+          std::clamp(fy - float(j), 0.0f, 1.0f), std::clamp(fz - float(k), 0.0f, 1.0f)};
+}
+
+template <class T>
+T MeshSdf::blend(const T* inNodes, const Cell& inC) const {
+  const std::size_t row = std::size_t(m_nx), slab = row * std::size_t(m_ny);
+  const T* n = inNodes + inC.base;
+  const float u = inC.u, v = inC.v, w = inC.w;
+  const T c00 = n[0] * (1 - u) + n[1] * u;
+  const T c10 = n[row] * (1 - u) + n[row + 1] * u;
+  const T c01 = n[slab] * (1 - u) + n[slab + 1] * u;
+  const T c11 = n[slab + row] * (1 - u) + n[slab + row + 1] * u;
   return (c00 * (1 - v) + c10 * v) * (1 - w) + (c01 * (1 - v) + c11 * v) * w;
 }
 
 float MeshSdf::distanceOnly(Vec3 inP) const {
   const Vec3 l = lo(), u = hi();
   if (!(inP.x > l.x && inP.y > l.y && inP.z > l.z && inP.x < u.x && inP.y < u.y && inP.z < u.z)) return m_band;
-  return trilinear(inP);
+  return blend(m_d.data(), locate(inP));
 }
 
 float MeshSdf::distance(Vec3 inP, Vec3& outN) const {
@@ -195,19 +215,24 @@ float MeshSdf::distance(Vec3 inP, Vec3& outN) const {
     outN = {0, 0, 1};
     return m_band;
   }
-  const float d = trilinear(inP);
+  const Cell c = locate(inP);
+  const float d = blend(m_d.data(), c);
   // Beyond the support radius (2/3 of the band) no caller uses the normal: the wall term ignores d >= h
-  // and contacts need d < s / 2. Most particles are there, so the six extra samples are skipped.
+  // and contacts need d < s / 2. Most particles are there, so the normal is not interpolated.
   if (d > (2.0f / 3.0f) * m_band) {
     outN = {0, 0, 1};
     return d;
   }
-  // Normal: central differences of the interpolated field (half a cell apart).
-  const float e = 0.5f * m_cell;
-  const Vec3 g{trilinear(inP + Vec3{e, 0, 0}) - trilinear(inP - Vec3{e, 0, 0}),
-               trilinear(inP + Vec3{0, e, 0}) - trilinear(inP - Vec3{0, e, 0}),
-               trilinear(inP + Vec3{0, 0, e}) - trilinear(inP - Vec3{0, 0, e})};
-  outN = normalize(g);
+  // Normal: the nodes' central-difference gradients, blended with the distance's trilinear weights: one
+  // blend instead of six more samples (before the tenth session: central differences of the interpolated
+  // field half a cell apart). It is also smoother, spanning two cells; in a concave corner (the cup's
+  // floor ring) it turns from one face's normal to the other's over a wider band. Measured, tea at rest
+  // in the cup: the largest density error 4.5-5.3 % -> 2.3-3.0 %, and in the pour's last 0.2 s
+  // 11-13 % -> 5.5-7 %. The nodes' exact gradients (unit vectors from their nearest surface points,
+  // which turn within one cell in the corner) were worse than either: twice the resting kinetic energy.
+  const Vec3 g = blend(m_n.data(), c);
+  const float len = length(g);
+  outN = len > 1e-6f ? g * (1.0f / len) : Vec3{0, 0, 1};
   return d;
 }
 

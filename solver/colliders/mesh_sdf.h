@@ -1,5 +1,5 @@
 // MeshSdf: a triangle mesh as a distance field on a uniform grid, for mesh colliders (Koschier et al. 2019,
-// sec. 5.2: boundaries as distance fields, sampled trilinearly with the gradient as the normal).
+// sec. 5.2: boundaries as distance fields, sampled trilinearly; the normal blends the nodes' gradients).
 //
 // Only a narrow band around the surface is exact (nodes within `band` of a triangle); beyond it the field
 // holds `band`, which the solver reads as "no wall here" (the band is wider than the kernel support).
@@ -48,13 +48,21 @@ class MeshSdf {
 
  private:
   float node(int inI, int inJ, int inK) const { return m_d[(std::size_t(inK) * m_ny + inJ) * m_nx + inI]; }
-  float trilinear(Vec3 inP) const;
+  /// A point's cell: its first node and the trilinear weights along x, y, z.
+  struct Cell {
+    std::size_t base;
+    float u, v, w;
+  };
+  Cell locate(Vec3 inP) const;
+  template <class T>
+  T blend(const T* inNodes, const Cell& inC) const;
   void measureBounds();
 
   Vec3 m_origin;
   float m_cell = 1.0f, m_band = 0.0f, m_offset = 0.0f, m_lipschitz = 0.0f, m_jump = 0.0f;
   int m_nx = 0, m_ny = 0, m_nz = 0;
-  std::vector<float> m_d;
+  std::vector<float> m_d;  ///< distance per node
+  std::vector<Vec3> m_n;   ///< the distance's gradient per node, by central differences
 };
 
 }  // namespace sph
