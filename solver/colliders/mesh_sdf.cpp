@@ -182,7 +182,7 @@ void MeshSdf::measureBounds() {
   m_jump = border;
 }
 
-MeshSdf::Cell MeshSdf::locate(Vec3 inP) const {
+inline MeshSdf::Cell MeshSdf::locate(Vec3 inP) const {
   const float fx = (inP.x - m_origin.x) / m_cell, fy = (inP.y - m_origin.y) / m_cell, fz = (inP.z - m_origin.z) / m_cell;
   const int i = std::clamp(int(std::floor(fx)), 0, m_nx - 2), j = std::clamp(int(std::floor(fy)), 0, m_ny - 2),
             k = std::clamp(int(std::floor(fz)), 0, m_nz - 2);
@@ -191,7 +191,7 @@ MeshSdf::Cell MeshSdf::locate(Vec3 inP) const {
 }
 
 template <class T>
-T MeshSdf::blend(const T* inNodes, const Cell& inC) const {
+inline T MeshSdf::blend(const T* inNodes, const Cell& inC) const {
   const std::size_t row = std::size_t(m_nx), slab = row * std::size_t(m_ny);
   const T* n = inNodes + inC.base;
   const float u = inC.u, v = inC.v, w = inC.w;
