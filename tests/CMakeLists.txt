@@ -27,8 +27,9 @@ target_compile_definitions(sph_tests PRIVATE SPH_TEST_DATA_DIR="${CMAKE_CURRENT_
                                              SPH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 gtest_discover_tests(sph_tests TEST_FILTER "-*Heavy*:*Slow*" PROPERTIES LABELS fast DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(sph_tests TEST_FILTER "*Heavy*" TEST_SUFFIX ".heavy" PROPERTIES LABELS heavy DISCOVERY_TIMEOUT 60)
-# "Slow": minutes in Release (the 43 k-particle filled pour), so tools/test.sh runs them in the Release
-# pass only, not again under the sanitizers (which would take ten times as long).
+# "Slow": minutes in Release (the 43 k-particle filled pour) or under the sanitizers (the tea settling in
+# the cup: 5-16 s in Release, 6 min under ASan + UBSan), so tools/test.sh runs them in the Release pass
+# only, not again under the sanitizers (which take ten to twenty times as long).
 gtest_discover_tests(sph_tests TEST_FILTER "*Slow*" TEST_SUFFIX ".slow" PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
 
 # The command-line runner: help, bad flags and bad scenes give clear messages and exit status 2.

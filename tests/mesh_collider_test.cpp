@@ -242,7 +242,7 @@ TEST(MeshCollider, FluidDroppedIntoTheTeacupStaysInIt) {
 // 1.5 s: 5.2 % over rest density with the normal taken as central differences of the interpolated
 // distance half a cell apart (before the tenth session), 3.2 % with the nodes' gradients blended (two
 // cells wide); AVX2 build, measured.
-TEST(MeshCollider, HeavyTeaAtRestInTheCupHasNoCompressedFloorRing) {
+TEST(MeshColliderSlow, TeaAtRestInTheCupHasNoCompressedFloorRing) {
   SceneDesc scene = teaInTheCup({-0.02f, -0.02f, 0.0075f}, {0.02f, 0.02f, 0.045f});
   scene.colliders[0].friction = 0.05f;  // the cup as the pour places it
   scene.colliders[0].rotationDegrees = 90.0f;
