@@ -227,8 +227,9 @@ float MeshSdf::distance(Vec3 inP, Vec3& outN) const {
   // blend instead of six more samples (before the tenth session: central differences of the interpolated
   // field half a cell apart). It is also smoother, spanning two cells; in a concave corner (the cup's
   // floor ring) it turns from one face's normal to the other's over a wider band. Measured, tea at rest
-  // in the cup: the largest density error 4.5-5.3 % -> 2.3-3.0 %, and in the pour's last 0.2 s
-  // 11-13 % -> 5.5-7 %. The nodes' exact gradients (unit vectors from their nearest surface points,
+  // in the cup: its most compressed particle 5.2 % -> 3.2 % over rest density (averaged over 0.5 s;
+  // MeshColliderSlow.TeaAtRestInTheCupHasNoCompressedFloorRing), and in the pour from 7.5 s on, particles
+  // over 5 %: 16-29 -> 4-9. The nodes' exact gradients (unit vectors from their nearest surface points,
   // which turn within one cell in the corner) were worse than either: twice the resting kinetic energy.
   const Vec3 g = blend(m_n.data(), c);
   const float len = length(g);

@@ -4,8 +4,9 @@
 // Only a narrow band around the surface is exact (nodes within `band` of a triangle); beyond it the field
 // holds `band`, which the solver reads as "no wall here" (the band is wider than the kernel support).
 // Watertight meshes give a signed distance (negative inside, inside decided by winding number, so unions
-// of overlapping closed parts and solids deeper than the band are inside throughout); open meshes, like the teapot's patch shell, are walls of a thickness: the distance is the
-// unsigned one minus half the thickness, so the solid is the shell around the surface.
+// of overlapping closed parts and solids deeper than the band are inside throughout); open meshes, like
+// the teapot's patch shell, are walls of a thickness: the distance is the unsigned one minus half the
+// thickness, so the solid is the shell around the surface.
 #pragma once
 
 #include <memory>
