@@ -105,6 +105,20 @@ TEST(MeshSdf, ClosedPartsAreInsideByWindingNumber) {
   ASSERT_TRUE(flippedSdf.ok());
   EXPECT_NEAR(flippedSdf.value()->distanceOnly({0.9f, 0.5f, 0.5f}), -0.1f, 0.005f) << "inside-out is still solid";
   EXPECT_NEAR(flippedSdf.value()->distanceOnly({1.1f, 0.5f, 0.5f}), 0.1f, 0.005f);
+
+  // Closed but not consistently oriented (one triangle of the +x face turned round): still a solid,
+  // and the lines through the bad triangle do not read inside beyond the box.
+  IndexedMesh bad;
+  addBox(bad, {0, 0, 0}, {1, 1, 1});
+  std::swap(bad.indices[3 * 10 + 1], bad.indices[3 * 10 + 2]);
+  ASSERT_TRUE(isWatertight(bad));
+  auto badSdf = MeshSdf::build(bad, p);
+  ASSERT_TRUE(badSdf.ok());
+  for (float y = 0.25f; y < 0.8f; y += 0.05f)
+    for (float z = 0.25f; z < 0.8f; z += 0.05f) {
+      ASSERT_NEAR(badSdf.value()->distanceOnly({0.9f, y, z}), -0.1f, 0.005f) << "inside at y " << y << ", z " << z;
+      ASSERT_NEAR(badSdf.value()->distanceOnly({1.15f, y, z}), 0.15f, 0.005f) << "outside at y " << y << ", z " << z;
+    }
 }
 
 TEST(MeshSdf, OpenMeshIsAShellOfItsThickness) {

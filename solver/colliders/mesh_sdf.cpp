@@ -73,12 +73,18 @@ std::vector<uint8_t> insideByWinding(const IndexedMesh& inMesh, Vec3 inOrigin, f
     std::vector<Crossing>& cs = lines[line];
     if (cs.empty()) continue;
     std::sort(cs.begin(), cs.end(), [](const Crossing& l, const Crossing& r) { return l.x < r.x; });
-    int winding = 0;
+    // A consistently oriented closed surface is entered as often as it is left. A line whose turns do
+    // not add up to 0 crosses a triangle that faces the wrong way (a mesh that is closed but not
+    // consistently oriented); the winding count would then run on past the mesh, so such a line counts
+    // crossings instead (inside after an odd number), which holds for one part of any orientation.
+    int total = 0;
+    for (const Crossing& c : cs) total += c.turn;
+    int winding = 0, crossed = 0;
     std::size_t next = 0;
     for (int i = 0; i < inNx; ++i) {
       const float x = inOrigin.x + float(i) * inCell;
-      while (next < cs.size() && cs[next].x < x) winding += cs[next++].turn;
-      inside[line * inNx + i] = winding != 0 ? 1 : 0;
+      for (; next < cs.size() && cs[next].x < x; ++next) winding += cs[next].turn, ++crossed;
+      inside[line * inNx + i] = (total == 0 ? winding != 0 : (crossed & 1) != 0) ? 1 : 0;
     }
   }
   return inside;
