@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <utility>
 
 #include "core/parallel.h"
 
@@ -52,6 +53,41 @@ TEST(CountingSort, OneAndTwoThreadsGiveTheSamePermutation) {
   std::vector<uint32_t> s1, s2;
   EXPECT_EQ(sortWith(1, keys, 20, s1), sortWith(2, keys, 20, s2));
   EXPECT_EQ(s1, s2);
+}
+
+// The single counting pass (a table of at most 4 max(n, 65536) keys) also returns the start table: the
+// first sorted index of each key. Wider tables take the radix passes and say so.
+TEST(CountingSort, SinglePassFillsTheStartTable) {
+  for (const auto& [n, bits] : {std::pair{200000u, 12u}, std::pair{70000u, 18u}, std::pair{1000u, 14u}}) {
+    std::mt19937 rng(n);
+    std::vector<uint32_t> keys(n);
+    for (auto& k : keys) k = rng() & ((1u << bits) - 1u);
+    for (int threads : {1, 2}) {
+      TaskPool pool(threads);
+      CountingSortScratch scratch;
+      std::vector<uint32_t> sorted = keys, perm, starts;
+      ASSERT_TRUE(countingSortByKey(pool, sorted, bits, perm, scratch, &starts));
+      ASSERT_EQ(starts.size(), (std::size_t(1) << bits) + 1);
+      std::vector<uint32_t> below(std::size_t(1) << bits, 0);  // keys below k, counted directly
+      for (uint32_t k : keys) ++below[k];
+      uint32_t running = 0;
+      for (std::size_t k = 0; k < below.size(); ++k) {
+        ASSERT_EQ(starts[k], running) << "key " << k << ", " << threads << " threads";
+        running += below[k];
+      }
+      EXPECT_EQ(starts.back(), n);
+      for (uint32_t i = 0; i < n; ++i) {
+        ASSERT_EQ(sorted[i], keys[perm[i]]);
+        if (i > 0) {
+          ASSERT_TRUE(sorted[i - 1] < sorted[i] || perm[i - 1] < perm[i]) << "not sorted and stable";
+        }
+      }
+    }
+  }
+  TaskPool pool(2);
+  CountingSortScratch scratch;
+  std::vector<uint32_t> keys(1000, 7), perm, starts;
+  EXPECT_FALSE(countingSortByKey(pool, keys, 21, perm, scratch, &starts)) << "2^21 keys for 1 000 items: radix";
 }
 
 TEST(CountingSort, EmptyAndSingle) {

@@ -51,8 +51,9 @@ void CellGrid::rebuild(const TaskPool& inPool, const float* inX, const float* in
   m_tableBits = static_cast<uint32_t>(std::countr_zero(m_scheme.mask + 1u));
   const uint32_t tableSize = m_scheme.mask + 1u;
 
-  // 2. Counting sort by key.
-  countingSortByKey(inPool, m_keys, m_tableBits, m_perm, m_scratch);
+  // 2. Counting sort by key; its prefix sum is the start table when the table is small enough for one pass.
+  const bool startsFilled = countingSortByKey(inPool, m_keys, m_tableBits, m_perm, m_scratch, &m_cellStart);
+  if (startsFilled) return;
 
   // 3. Start table: each sorted particle i writes cellStart[k] = i for the keys k in (key[i-1], key[i]],
   //    so every entry is written exactly once, in parallel, with no atomics.

@@ -17,14 +17,92 @@ constexpr uint32_t kMaxBlocks = 64;
 // Below this a block is not worth a task: small sorts run inline (10k particles: 0.17 -> 0.12 ms on 2 threads).
 constexpr uint32_t kMinBlockSize = 16384;
 
+// One counting sort over the whole key when the table is at most this wide and not much larger than the
+// item count (the grid's table is at most 4n keys): its histograms then cost no more than the items.
+constexpr uint32_t kMaxSinglePassBits = 22;
+// Below this a block is not worth a task in the single pass either.
+constexpr uint32_t kMinSinglePassBlock = 32768;
+
+// The whole key as one digit. The blocks are the threads' share of the items, since a stable sort's
+// result does not depend on how the items are cut; the input is usually the last step's sorted order, so
+// each block's histogram and scatter walk the table almost in order (one stream instead of one per digit).
+// The prefix sum runs over key ranges in parallel and is the start table.
+void singlePass(const TaskPool& inPool, std::vector<uint32_t>& ioKeys, uint32_t inKeyBits,
+                std::vector<uint32_t>& outPerm, CountingSortScratch& ioScratch, std::vector<uint32_t>& outStarts) {
+  const uint32_t n = static_cast<uint32_t>(ioKeys.size());
+  const uint32_t radix = 1u << inKeyBits;
+  const uint32_t wanted = std::max<uint32_t>(1, static_cast<uint32_t>(inPool.threadCount()));
+  const uint32_t blocks = std::min(wanted, std::max<uint32_t>(1, n / kMinSinglePassBlock));
+  const uint32_t blockSize = (n + blocks - 1) / blocks;
+  ioScratch.keysB.resize(n);
+  ioScratch.counts.resize(std::size_t(blocks) * radix);
+  outStarts.resize(std::size_t(radix) + 1);
+  const uint32_t* keys = ioKeys.data();
+  uint32_t* counts = ioScratch.counts.data();
+  uint32_t* starts = outStarts.data();
+
+  // 1. Histogram per block.
+  inPool.parallelFor(n, blockSize, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    uint32_t* c = counts + std::size_t(inBlock) * radix;
+    std::fill(c, c + radix, 0u);
+    for (uint32_t i = inBegin; i < inEnd; ++i) ++c[keys[i]];
+  });
+  // 2. Exclusive prefix sum in (key, block) order, over key ranges: each range's total, the ranges'
+  //    offsets (serial, a few entries), then each range's offsets from its own.
+  const uint32_t rangeSize = std::max<uint32_t>(16384, radix / 16);
+  const uint32_t ranges = TaskPool::blockCount(radix, rangeSize);
+  std::vector<uint32_t> base(ranges + 1, 0);
+  inPool.parallelFor(radix, rangeSize, [&](uint32_t inRange, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    uint32_t total = 0;
+    for (uint32_t b = 0; b < blocks; ++b) {
+      const uint32_t* c = counts + std::size_t(b) * radix;
+      for (uint32_t k = inBegin; k < inEnd; ++k) total += c[k];
+    }
+    base[inRange + 1] = total;
+  });
+  for (uint32_t r = 0; r < ranges; ++r) base[r + 1] += base[r];
+  SPH_ASSERT(base[ranges] == n);
+  inPool.parallelFor(radix, rangeSize, [&](uint32_t inRange, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    uint32_t running = base[inRange];
+    for (uint32_t k = inBegin; k < inEnd; ++k) {
+      starts[k] = running;
+      for (uint32_t b = 0; b < blocks; ++b) {
+        uint32_t& c = counts[std::size_t(b) * radix + k];
+        const uint32_t count = c;
+        c = running;
+        running += count;
+      }
+    }
+  });
+  starts[radix] = n;
+  // 3. Scatter per block, in input order (stable).
+  uint32_t* keysOut = ioScratch.keysB.data();
+  uint32_t* perm = outPerm.data();
+  inPool.parallelFor(n, blockSize, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    uint32_t* offset = counts + std::size_t(inBlock) * radix;
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      const uint32_t key = keys[i];
+      const uint32_t dst = offset[key]++;
+      keysOut[dst] = key;
+      perm[dst] = i;
+    }
+  });
+  ioKeys.swap(ioScratch.keysB);
+}
+
 }  // namespace
 
-void countingSortByKey(const TaskPool& inPool, std::vector<uint32_t>& ioKeys, uint32_t inKeyBits,
-                       std::vector<uint32_t>& outPerm, CountingSortScratch& ioScratch) {
+bool countingSortByKey(const TaskPool& inPool, std::vector<uint32_t>& ioKeys, uint32_t inKeyBits,
+                       std::vector<uint32_t>& outPerm, CountingSortScratch& ioScratch,
+                       std::vector<uint32_t>* outStarts) {
   const uint32_t n = static_cast<uint32_t>(ioKeys.size());
   outPerm.resize(n);
-  if (n == 0) return;
+  if (n == 0) return false;
   const uint32_t keyBits = std::max<uint32_t>(1, inKeyBits);
+  if (outStarts && keyBits <= kMaxSinglePassBits && (uint64_t(1) << keyBits) <= 4 * std::max<uint64_t>(n, 65536)) {
+    singlePass(inPool, ioKeys, keyBits, outPerm, ioScratch, *outStarts);
+    return true;
+  }
   const uint32_t passes = (keyBits + kMaxDigitBits - 1) / kMaxDigitBits;
   const uint32_t digitBits = (keyBits + passes - 1) / passes;
   const uint32_t radix = 1u << digitBits;
@@ -79,6 +157,7 @@ void countingSortByKey(const TaskPool& inPool, std::vector<uint32_t>& ioKeys, ui
   if (keysIn != ioKeys.data()) std::copy(keysIn, keysIn + n, ioKeys.data());
   std::vector<uint32_t>& sortedIndex = idxIn == ioScratch.indexA.data() ? ioScratch.indexA : ioScratch.indexB;
   outPerm.swap(sortedIndex);
+  return false;
 }
 
 }  // namespace sph

@@ -1,4 +1,5 @@
-// Stable, deterministic parallel sort of particle indices by cell key: LSD radix sort whose every pass is
+// Stable, deterministic parallel sort of particle indices by cell key: one counting sort over the whole key
+// when the key table is small enough (the grid's usual case), else an LSD radix sort whose every pass is
 // one counting sort (per-block histogram, prefix sum over (digit, block), scatter per block).
 //
 //   pass p over digit d = (key >> shift) & (radix - 1):
@@ -24,8 +25,11 @@ struct CountingSortScratch {
 };
 
 /// Sorts [0, n) by inKeys (each < 2^inKeyBits) stably. outPerm[i] = index of the i-th smallest key,
-/// ioKeys is replaced by the sorted keys.
-void countingSortByKey(const TaskPool& inPool, std::vector<uint32_t>& ioKeys, uint32_t inKeyBits,
-                       std::vector<uint32_t>& outPerm, CountingSortScratch& ioScratch);
+/// ioKeys is replaced by the sorted keys. Given outStarts, a key table of at most 2^22 keys and 4
+/// max(n, 65536) is sorted in one counting pass, whose prefix sum also fills outStarts (2^inKeyBits + 1
+/// entries: the first sorted index with key >= k, then n); returns whether it did.
+bool countingSortByKey(const TaskPool& inPool, std::vector<uint32_t>& ioKeys, uint32_t inKeyBits,
+                       std::vector<uint32_t>& outPerm, CountingSortScratch& ioScratch,
+                       std::vector<uint32_t>* outStarts = nullptr);
 
 }  // namespace sph
