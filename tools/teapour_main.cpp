@@ -174,10 +174,10 @@ int main(int argc, char** argv) {
   const double perStep = t.steps ? 1.0 / double(t.steps) : 0.0;
   std::printf("simulated %.3f s in %.2f s wall (%.3f sim-s per wall-s), %llu steps, mean dt %.3g s\n", world.time(),
               wall, world.time() / wall, static_cast<unsigned long long>(t.steps), world.time() * perStep);
-  std::printf("ms per step: sort %.3f  density %.3f  pressure %.3f  forces %.3f  effects %.3f  integrate %.3f  "
-              "collide %.3f  total %.3f\n",
-              t.sort * perStep, t.density * perStep, t.pressure * perStep, t.forces * perStep, t.effects * perStep,
-              t.integrate * perStep, t.collide * perStep, t.total * perStep);
+  std::printf("ms per step: sort %.3f  density %.3f  divergence %.3f  pressure %.3f  forces %.3f  effects %.3f  "
+              "integrate %.3f  collide %.3f  total %.3f\n",
+              t.sort * perStep, t.density * perStep, t.divergence * perStep, t.pressure * perStep, t.forces * perStep,
+              t.effects * perStep, t.integrate * perStep, t.collide * perStep, t.total * perStep);
   if (flags & sph::kDtCapped)
     std::printf("note: max_time_step %.3g s exceeded the stable step in %llu of %d frames and was capped\n",
                 s.solver.maxTimeStep, static_cast<unsigned long long>(capped), frames);
