@@ -1,14 +1,17 @@
-// Stable, deterministic parallel sort of particle indices by cell key: one counting sort over the whole key
-// when the key table is small enough (the grid's usual case), else an LSD radix sort whose every pass is
-// one counting sort (per-block histogram, prefix sum over (digit, block), scatter per block).
+// Stable, deterministic parallel sort of particle indices by cell key. Two forms of one counting sort:
 //
-//   pass p over digit d = (key >> shift) & (radix - 1):
-//     1. histogram   block b counts its digits            counts[b][d]        (parallel over blocks)
-//     2. prefix sum  offset[b][d] = sum_{d'<d} all + sum_{b'<b} counts[b'][d] (serial, radix x blocks)
-//     3. scatter     block b writes its items in order to offset[b][d]++     (parallel over blocks)
+//   single pass (key table <= 2^22 keys and <= 4 max(n, 65536): the grid's usual case)
+//     1. histogram   block b counts its keys               counts[b][k]        (parallel over blocks)
+//     2. prefix sum  offset[b][k] = sum_{k'<k} all + sum_{b'<b} counts[b'][k]  (parallel over key ranges);
+//                    offset[0][k] is the first sorted index of key k: the grid's start table, for free
+//     3. scatter     block b writes its items in order to offset[b][k]++      (parallel over blocks)
+//   The input is usually the last step's sorted order, so each block walks the table almost in order.
 //
-// Blocks depend only on the item count, never on the thread count, so the result is the same on 1 or N
-// threads, and each pass is stable, so equal keys keep their previous (already sorted) order.
+//   LSD radix (wider tables): the same three steps per digit d = (key >> shift) & (radix - 1), at most
+//   11 bits per pass so that one block's histogram stays in L1, the prefix sum serial over (digit, block).
+//
+// A stable sort's result is unique, so neither form depends on how the items are cut into blocks: 1 and N
+// threads give the same permutation, and equal keys keep their previous (already sorted) order.
 #pragma once
 
 #include <cstdint>
