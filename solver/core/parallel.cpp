@@ -58,18 +58,24 @@ struct TaskPool::Impl {
     const uint32_t begin = inBlock * blockSize;
     (*fn)(inBlock, begin, std::min(count, begin + blockSize), inWorker);
   }
-  // Claims and runs blocks of the live loop until none is left.
+  // Claims and runs blocks of the live loop until none is left, then reports how many it ran. One report
+  // per thread and loop, not one per block: 'done' is written by every thread, so a per-block count moved
+  // its cache line between the cores 40 times in a 256-block pass over 10 000 particles. A trivial loop
+  // over 10 240 floats in 40 blocks, held on 2 threads: 5.1-6.5 us per block count, 3.2-3.5 us per thread
+  // count (serial: 0.3 us); the pour's wall time did not move measurably (2 % of a step at most).
   void claim(uint32_t inWorker) {
     t_inHeldBlock = true;
     const uint32_t ranges = static_cast<uint32_t>(next.size());
+    uint32_t ran = 0;
     for (uint32_t k = 0; k < ranges; ++k) {
       const uint32_t r = (inWorker + k) % ranges;
       for (uint32_t b; (b = next[r].value.fetch_add(1, std::memory_order_relaxed)) < rangeEnd[r];) {
         runBlock(b, inWorker);
-        done.value.fetch_add(1, std::memory_order_release);
+        ++ran;
       }
     }
     t_inHeldBlock = false;
+    if (ran > 0) done.value.fetch_add(ran, std::memory_order_release);
   }
   // A worker's life while the team is held: wait for a new loop, help with it, repeat.
   void work(uint32_t inWorker) {
