@@ -109,7 +109,25 @@ static_assert(Traits<FloatX>::kWidth <= 16, "kLaneIndex covers up to 16 lanes");
 inline FloatX loadU(const float* inP, FloatX) { return FloatX::load_unaligned(inP); }
 inline void storeU(float* outP, FloatX inV) { inV.store_unaligned(outP); }
 inline FloatX select(MaskX inM, FloatX inA, FloatX inB) { return xsimd::select(inM, inA, inB); }
-inline float reduceAdd(FloatX inV) { return xsimd::hadd(inV); }
+/// The sum of the lanes by halving adds (xsimd's hadd ends in two vhaddps, three uops each on AMD, and
+/// crosses 128-bit lanes with vpermf128: a listed pass's three per-particle sums spent a third of its time
+/// there, measured).
+inline float reduceAdd(FloatX inV) {
+#if defined(__AVX512F__) || defined(__AVX2__)
+#if defined(__AVX512F__)
+  const __m512 v = inV;
+  const __m256 s8 = _mm256_add_ps(_mm512_castps512_ps256(v),
+                                  _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1)));
+#else
+  const __m256 s8 = inV;
+#endif
+  const __m128 s4 = _mm_add_ps(_mm256_castps256_ps128(s8), _mm256_extractf128_ps(s8, 1));
+  const __m128 s2 = _mm_add_ps(s4, _mm_movehl_ps(s4, s4));
+  return _mm_cvtss_f32(_mm_add_ss(s2, _mm_movehdup_ps(s2)));
+#else
+  return xsimd::hadd(inV);
+#endif
+}
 inline float reduceMax(FloatX inV) {
   alignas(64) float lanes[Traits<FloatX>::kWidth];
   inV.store_aligned(lanes);
