@@ -62,7 +62,7 @@ TEST(CountingSort, SinglePassFillsTheStartTable) {
     std::mt19937 rng(n);
     std::vector<uint32_t> keys(n);
     for (auto& k : keys) k = rng() & ((1u << bits) - 1u);
-    for (int threads : {1, 2}) {
+    for (int threads : {1, 2, 8}) {  // 8: more blocks than this machine has cores (6 at 200 000 items)
       TaskPool pool(threads);
       CountingSortScratch scratch;
       std::vector<uint32_t> sorted = keys, perm, starts;

@@ -32,7 +32,11 @@ void singlePass(const TaskPool& inPool, std::vector<uint32_t>& ioKeys, uint32_t 
   const uint32_t n = static_cast<uint32_t>(ioKeys.size());
   const uint32_t radix = 1u << inKeyBits;
   const uint32_t wanted = std::max<uint32_t>(1, static_cast<uint32_t>(inPool.threadCount()));
-  const uint32_t blocks = std::min(wanted, std::max<uint32_t>(1, n / kMinSinglePassBlock));
+  // Histograms of at most 8n counts in all (32 bytes per item): many threads over a table of 4n keys
+  // share out fewer, larger blocks instead of taking a table each.
+  const uint64_t byMemory = std::max<uint64_t>(1, 8 * uint64_t(n) / radix);
+  const uint32_t blocks = static_cast<uint32_t>(
+      std::min<uint64_t>({uint64_t(wanted), byMemory, uint64_t(std::max<uint32_t>(1, n / kMinSinglePassBlock))}));
   const uint32_t blockSize = (n + blocks - 1) / blocks;
   ioScratch.keysB.resize(n);
   ioScratch.counts.resize(std::size_t(blocks) * radix);
