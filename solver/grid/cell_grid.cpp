@@ -75,34 +75,23 @@ void CellGrid::rebuild(const TaskPool& inPool, const float* inX, const float* in
 
 CellGrid::Box CellGrid::scan(const TaskPool& inPool, const float* inX, const float* inY, const float* inZ,
                              uint32_t inCount, bool inWriteKeys) {
-  // Per-block min/max, reduced in block order (deterministic). The loop keeps cell coordinates as the
-  // doubles cellCoord1 rounds (integers, clamped to +-2^62), with no int64 conversion per particle; the
-  // box converts them at the end. Keys are only written under a collision-free scheme, and only stand if the box fits it
-  // (schemeCovers), so they are computed for cells inside the scheme's box: there the key is the cell's
-  // offset in the box, an integer below the table size, exact in double; outside it, a clamped value that
-  // no one reads.
+  // Per-block min/max, reduced in block order (deterministic). The loop keeps cell coordinates as doubles
+  // (cellCoordAsDouble), with no int64 conversion per particle; the box converts them at the end. Keys are
+  // only written under a collision-free scheme and only stand if the box fits it (schemeCovers), so
+  // KeyScheme::InBox, exact for cells inside the scheme's box, gives them.
   std::vector<Box> boxes(TaskPool::blockCount(inCount, kBlock));
   uint32_t* keys = m_keys.data();
-  const double inv = m_invCell;
-  const KeyScheme& k = m_scheme;
-  const double ox = double(k.ox), oy = double(k.oy), oz = double(k.oz), sx = double(k.sx), sxy = double(k.sxy);
-  const double top = double(k.mask);
   inPool.parallelFor(inCount, kBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-    const auto cell = [inv](float inP) {
-      double c = std::floor(static_cast<double>(inP) * inv);
-      c = c > -kMaxCellCoord ? c : -kMaxCellCoord;  // as cellCoord1: NaN lands on -2^62
-      return c < kMaxCellCoord ? c : kMaxCellCoord;
-    };
-    double lox = cell(inX[inBegin]), loy = cell(inY[inBegin]), loz = cell(inZ[inBegin]);
+    // Locals of the block, so that no store to keys can alias them and force a reload per particle.
+    const double inv = m_invCell;
+    const KeyScheme::InBox scheme = m_scheme.inBox();
+    double lox = cellCoordAsDouble(inX[inBegin], inv), loy = cellCoordAsDouble(inY[inBegin], inv),
+           loz = cellCoordAsDouble(inZ[inBegin], inv);
     double hix = lox, hiy = loy, hiz = loz;
     for (uint32_t i = inBegin; i < inEnd; ++i) {
-      const double cx = cell(inX[i]), cy = cell(inY[i]), cz = cell(inZ[i]);
-      if (inWriteKeys) {
-        double key = (cx - ox) + (cy - oy) * sx + (cz - oz) * sxy;
-        key = key > 0.0 ? key : 0.0;
-        key = key < top ? key : top;
-        keys[i] = static_cast<uint32_t>(key);
-      }
+      const double cx = cellCoordAsDouble(inX[i], inv), cy = cellCoordAsDouble(inY[i], inv),
+                   cz = cellCoordAsDouble(inZ[i], inv);
+      if (inWriteKeys) keys[i] = scheme.key(cx, cy, cz);
       lox = std::min(lox, cx), loy = std::min(loy, cy), loz = std::min(loz, cz);
       hix = std::max(hix, cx), hiy = std::max(hiy, cy), hiz = std::max(hiz, cz);
     }

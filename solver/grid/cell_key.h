@@ -33,13 +33,17 @@ struct CellCoord {
 /// Largest |cell coordinate|; keeps neighbour arithmetic (+-1) far from int64 overflow.
 inline constexpr double kMaxCellCoord = 4611686018427387904.0;  // 2^62
 
-/// floor(inP * inInvCell), clamped; NaN maps to 0.
-inline int64_t cellCoord1(float inP, double inInvCell) {
+/// floor(inP * inInvCell), clamped to +-2^62, as a double (an integer); NaN maps to -2^62.
+inline double cellCoordAsDouble(float inP, double inInvCell) {
   double c = std::floor(static_cast<double>(inP) * inInvCell);
   // Branchless clamp (maxsd/minsd); a NaN fails the first comparison and lands on -2^62.
   c = c > -kMaxCellCoord ? c : -kMaxCellCoord;
-  c = c < kMaxCellCoord ? c : kMaxCellCoord;
-  return static_cast<int64_t>(c);
+  return c < kMaxCellCoord ? c : kMaxCellCoord;
+}
+
+/// floor(inP * inInvCell), clamped; NaN maps to -2^62.
+inline int64_t cellCoord1(float inP, double inInvCell) {
+  return static_cast<int64_t>(cellCoordAsDouble(inP, inInvCell));
 }
 
 /// The cell holding a point.
@@ -77,6 +81,21 @@ struct KeyScheme {
     }
     return static_cast<uint32_t>((row + static_cast<uint64_t>(inC.x)) & mask);
   }
+
+  /// key() of a collision-free scheme for a cell inside its padded box, from the cell's coordinates as
+  /// doubles (cellCoordAsDouble): there the key is the cell's offset in the box, an integer below the
+  /// table size and exact in double. Outside the box the result is clamped to [0, mask] and means nothing.
+  /// It holds the scheme's fields as doubles, converted once per loop rather than per particle.
+  struct InBox {
+    double ox, oy, oz, sx, sxy, top;
+    uint32_t key(double inX, double inY, double inZ) const {
+      double k = (inX - ox) + (inY - oy) * sx + (inZ - oz) * sxy;
+      k = k > 0.0 ? k : 0.0;
+      k = k < top ? k : top;
+      return static_cast<uint32_t>(k);
+    }
+  };
+  InBox inBox() const { return {double(ox), double(oy), double(oz), double(sx), double(sxy), double(mask)}; }
 };
 
 }  // namespace sph
