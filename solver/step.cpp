@@ -94,7 +94,10 @@ void World::computeForcesPass() {
 void World::applyNonPressureForces() {
   const FluidView v = makeFluidView(m_store, m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz);
   setAcceleration(m_pool, v, m_scene.gravity);
-  const EffectContext ctx{m_pool, m_grid, v, m_scene.fluid.kernel, m_h, 0.0f};
+  // Right after the divergence solve its pair list and velocity records are current: effects that can
+  // read them skip the cell walk.
+  const ListedPairs listed = m_dfsph ? m_dfsph->listedAfterSolve() : ListedPairs{};
+  const EffectContext ctx{m_pool, m_grid, v, m_scene.fluid.kernel, m_h, 0.0f, listed};
   for (const auto& e : m_effects)
     if (e->stage() == EffectStage::Forces) e->apply(ctx);
 }

@@ -131,6 +131,8 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
     // A full neighbourhood: the particles of a cubic lattice within h, (4/3) pi (h / s)^3.
     const float expected = 4.18879f * f.supportFactor * f.supportFactor * f.supportFactor;
     w->m_dfsph = std::make_unique<DfsphSolver>(w->m_store, inScene.solver, expected);
+    for (const auto& e : w->m_effects)
+      if (e->readsPairList() && e->stage() == EffectStage::Forces) w->m_dfsph->listDistances(true);
   }
   w->m_tait = f.restDensity * cs * cs / inScene.solver.gamma;
   return w;

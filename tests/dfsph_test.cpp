@@ -155,6 +155,41 @@ TEST(Dfsph, PairListsGiveTheCellWalksResult) {
   expectSane(*walked, q.size(), budget);
 }
 
+TEST(Dfsph, ViscosityOverThePairListGivesTheCellWalksSum) {
+  // From the second step on (the first has no divergence solve), viscosity sums over the divergence
+  // solve's pair list and (v, V) records instead of walking the cells. With random velocities for it to
+  // damp, two steps of the listed and the walked world agree to rounding (measured: 3.6e-6 m/s); dropping
+  // V_j blows the step up (dt 16 us), and a weight 10 % off would move velocities by ~6e-4 m/s.
+  SceneDesc scene = dfsphDamBreak(0.04f);
+  scene.effects.push_back({"viscosity", {{"nu", 0.01f}}});
+  std::unique_ptr<World> worlds[2];
+  for (int k = 0; k < 2; ++k) {
+    scene.solver.pairLists = k == 0;
+    worlds[k] = make(scene);
+    ParticleStore& p = worlds[k]->particles();
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+    for (uint32_t i = 0; i < p.size(); ++i)
+      for (ColumnId c : {ParticleStore::kVelX, ParticleStore::kVelY, ParticleStore::kVelZ}) p.floats(c)[i] = u(rng);
+  }
+  float moved = 0.0f, worst = 0.0f;
+  const std::vector<float> vx0(worlds[0]->particles().floats(ParticleStore::kVelX),
+                               worlds[0]->particles().floats(ParticleStore::kVelX) + worlds[0]->particles().size());
+  for (int step = 0; step < 2; ++step) {
+    const StepStatus a = worlds[0]->step(0.004f), b = worlds[1]->step(0.004f);
+    ASSERT_EQ(a.dt, b.dt);
+  }
+  const ParticleStore &p = worlds[0]->particles(), &q = worlds[1]->particles();
+  ASSERT_EQ(p.size(), q.size());
+  for (uint32_t i = 0; i < p.size(); ++i) {
+    moved = std::max(moved, std::abs(p.floats(ParticleStore::kVelX)[i] - vx0[i]));
+    for (ColumnId c : {ParticleStore::kVelX, ParticleStore::kVelY, ParticleStore::kVelZ})
+      worst = std::max(worst, std::abs(p.floats(c)[i] - q.floats(c)[i]));
+  }
+  EXPECT_GT(moved, 0.01f) << "the steps changed nothing to compare";
+  EXPECT_LT(worst, 1e-5f) << "largest difference in a velocity (m/s) after two steps";
+}
+
 TEST(Dfsph, MomentumIsConservedWithoutGravityOrColliders) {
   SceneDesc scene = test::blockScene({0, 0, 0}, {0.2f, 0.2f, 0.2f}, 0.02f);
   scene.gravity = {0, 0, 0};

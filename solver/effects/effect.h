@@ -13,6 +13,7 @@
 #include "core/parallel.h"
 #include "core/result.h"
 #include "grid/cell_grid.h"
+#include "grid/pair_list.h"
 #include "kernels/sph_kernels.h"
 #include "passes/fluid_view.h"
 #include "sph/scene.h"
@@ -33,6 +34,7 @@ struct EffectContext {
   KernelType kernel;
   float h;
   float dt;
+  ListedPairs listed{};  ///< set when the step's pair list (with distances) matches the current velocities
 };
 
 /// An optional effect.
@@ -49,6 +51,9 @@ class Effect {
   /// neighbour loop instead of a pass of its own (one neighbour walk instead of two; the sum is the same
   /// up to rounding). Returns its kinematic viscosity, or 0 if it cannot be fused.
   virtual float fusedViscosity() const { return 0.0f; }
+  /// True for an effect that sums over EffectContext::listed when it is set (DFSPH's pair list, which
+  /// then also stores each pair's distance for it) instead of walking the cells.
+  virtual bool readsPairList() const { return false; }
 };
 
 /// One parameter of an effect, declared once for the loader, the docs and the error messages.

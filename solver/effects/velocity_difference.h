@@ -2,15 +2,45 @@
 //     s_i = sum_j V_j w(r_ij) (v_j - v_i),
 // over packed per-cell candidates (CellGather), with a radial weight w chosen by the effect (Mueller's
 // viscosity Laplacian, or the smoothing kernel for XSPH). inOut(i, sx, sy, sz) receives each particle's sum.
+// When the context carries DFSPH's pair list (EffectContext::listed), the sum runs over its pairs instead:
+// their distances and the neighbours' (v, V) records, no candidate tests and no kernel on non-neighbours.
+// The list leaves out pairs at r = 0 (i itself, and exact duplicates, whose terms the cell walk adds), and
+// its padding pairs (i, i, r = 0) add v_i - v_i = 0.
 #pragma once
 
 #include "effects/effect.h"
 #include "grid/cell_gather.h"
+#include "passes/dfsph_passes.h"
 
 namespace sph {
 
 template <class F, class Weight, class Out>
+void sumVelocityDifferencesListed(const EffectContext& inCtx, const Weight& inWeight, const Out& inOut) {
+  constexpr int W = simd::Traits<F>::kWidth;
+  const FluidView& v = inCtx.view;
+  const PairList& list = *inCtx.listed.pairs;
+  const float* rec = inCtx.listed.records;
+  inCtx.pool.parallelFor(v.n, kListBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    const PairBlock& pairs = list.blocks[inBegin / kPassBlock];
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      const F vxi(v.vx[i]), vyi(v.vy[i]), vzi(v.vz[i]);
+      F sx(0.0f), sy(0.0f), sz(0.0f);
+      for (uint32_t k = list.begin[i]; k < list.end[i]; k += W) {
+        F vxj, vyj, vzj, volj;
+        simd::loadXyzwLanes(rec, pairs.j.data() + k, vxj, vyj, vzj, volj);
+        const F w = volj * inWeight(simd::load<F>(pairs.r.data() + k));
+        sx = simd::fma(w, vxj - vxi, sx);
+        sy = simd::fma(w, vyj - vyi, sy);
+        sz = simd::fma(w, vzj - vzi, sz);
+      }
+      inOut(i, simd::reduceAdd(sx), simd::reduceAdd(sy), simd::reduceAdd(sz));
+    }
+  });
+}
+
+template <class F, class Weight, class Out>
 void sumVelocityDifferences(const EffectContext& inCtx, const Weight& inWeight, const Out& inOut) {
+  if (inCtx.listed.pairs) return sumVelocityDifferencesListed<F>(inCtx, inWeight, inOut);
   const FluidView& v = inCtx.view;
   inCtx.pool.parallelFor(v.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     CellGather<F, 4> gather(inCtx.grid, v.x, v.y, v.z, {v.vol, v.vx, v.vy, v.vz});

@@ -20,6 +20,7 @@ class ViscosityMuller2003 final : public Effect {
   EffectStage stage() const override { return EffectStage::Forces; }
   float maxTimeStep(float inH) const override { return m_nu > 0.0f ? 0.125f * inH * inH / m_nu : 1e30f; }
   float fusedViscosity() const override { return m_nu; }
+  bool readsPairList() const override { return true; }
 
   void apply(const EffectContext& inCtx) override {
     using F = simd::FloatW;

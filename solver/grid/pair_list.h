@@ -24,15 +24,17 @@ namespace sph {
 struct alignas(64) PairBlock {
   std::vector<int32_t> j;         ///< neighbour index
   std::vector<float> gx, gy, gz;  ///< m_j grad W_ij
+  std::vector<float> r;           ///< |x_ij|, only when the list is built with distances (else empty)
   uint32_t size = 0;              ///< pairs written
 
   /// Room for inMore pairs plus one batch of slack (compressed stores write a whole batch, and the
   /// padding completes one).
-  void reserve(uint32_t inMore) {
+  void reserve(uint32_t inMore, bool inDistances) {
     const std::size_t need = std::size_t(size) + inMore + simd::kWidthW;
-    if (j.size() >= need) return;
+    if (j.size() >= need && (!inDistances || r.size() >= need)) return;
     const std::size_t cap = need * 3 / 2;
     j.resize(cap, 0), gx.resize(cap, 0.0f), gy.resize(cap, 0.0f), gz.resize(cap, 0.0f);
+    if (inDistances) r.resize(cap, 0.0f);
   }
 };
 
@@ -41,6 +43,8 @@ struct PairList {
   std::vector<PairBlock> blocks;
   std::vector<uint32_t> begin, end;  ///< per particle: its pairs in its block (end - begin: whole batches)
   uint32_t count = 0;                ///< particles the list was built for (0 = not built)
+  bool distances = false;            ///< the builder also writes each pair's |x_ij| (PairBlock::r), for
+                                     ///< radial weights other than the kernel's (a viscosity Laplacian)
 
   /// Prepares for inN particles in inBlockCount pass blocks; keeps the blocks' memory.
   void reset(uint32_t inN, uint32_t inBlockCount) {
@@ -50,6 +54,13 @@ struct PairList {
     end.resize(inN);
     count = inN;
   }
+};
+
+/// A pair list together with each particle's record (vx, vy, vz, V = m / rho) as they stand after a DFSPH
+/// solve: what a neighbour sum over velocities needs, without walking the cells. Empty when not current.
+struct ListedPairs {
+  const PairList* pairs = nullptr;
+  const float* records = nullptr;
 };
 
 }  // namespace sph

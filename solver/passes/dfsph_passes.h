@@ -46,8 +46,7 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
         F rho(0.0f), gx(0.0f), gy(0.0f), gz(0.0f), sq(0.0f), count(0.0f);
         // The kernel's share of one batch of pairs: adds m_j W to rho and (m_j g r)^2 to sq, and returns
         // s = m_j g(r), so that m_j grad W_ij = s x_ij.
-        auto kernelSums = [&](F inMj, F inR2) {
-          const F r = simd::sqrt(inR2);
+        auto kernelSums = [&](F inMj, F inR2, F r) {
           rho = simd::fma(inMj, inKernel.w(r), rho);
           const F s = inMj * inKernel.gradScale(r);
           sq = simd::fma(s * s, inR2, sq);
@@ -58,7 +57,7 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
           // Listing: first compact the neighbours (~30 of ~150 packed candidates) into the list with their
           // x_ij, then evaluate the kernel on the list alone: its square root and (cubic spline) division
           // cost more than the distance test, and four in five candidates are not neighbours.
-          pairs->reserve(gather.count());
+          pairs->reserve(gather.count(), outPairs->distances);
           if (listedMass.size() < std::size_t(gather.count()) + 2 * W) listedMass.resize(std::size_t(gather.count()) * 2 + 2 * W);
           const uint32_t first = pairs->size;
           outPairs->begin[i] = first;
@@ -90,7 +89,9 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
           for (uint32_t k = first; k < n; k += W) {
             const F dx = simd::load<F>(pairs->gx.data() + k), dy = simd::load<F>(pairs->gy.data() + k),
                     dz = simd::load<F>(pairs->gz.data() + k);
-            const F s = kernelSums(simd::load<F>(listedMass.data() + (k - first)), simd::fma(dz, dz, simd::fma(dy, dy, dx * dx)));
+            const F r2 = simd::fma(dz, dz, simd::fma(dy, dy, dx * dx)), r = simd::sqrt(r2);
+            if (outPairs->distances) simd::storeU(pairs->r.data() + k, r);
+            const F s = kernelSums(simd::load<F>(listedMass.data() + (k - first)), r2, r);
             const F sx = s * dx, sy = s * dy, sz = s * dz;
             gx += sx, gy += sy, gz += sz;
             simd::storeU(pairs->gx.data() + k, sx);
@@ -100,7 +101,7 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
           rhoAtZero = simd::reduceAdd(massAtZero) * inKernel.w0;
         } else {
           gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
-            const F s = kernelSums(simd::select(inMask, simd::load<F>(m + inK), F(0.0f)), inR2);
+            const F s = kernelSums(simd::select(inMask, simd::load<F>(m + inK), F(0.0f)), inR2, simd::sqrt(inR2));
             gx = simd::fma(s, inDx, gx);
             gy = simd::fma(s, inDy, gy);
             gz = simd::fma(s, inDz, gz);

@@ -44,6 +44,7 @@ void DfsphSolver::computeDensityAndFactor(const DfsphContext& inCtx, ParticleSto
     count[inI] = inCount;
     v.vol[inI] = v.m[inI] / inRho;
   };
+  m_recordsCurrent = false;
   // Pair lists for the iterations, unless disabled or past the float-encoded index's exact range.
   const bool lists = m_desc.pairLists && v.n < (1u << 24);
   m_pairs.count = 0;
@@ -74,7 +75,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   const float dt = inDt, invDt = 1.0f / inDt, invDt2 = invDt * invDt;
   const float minNeighbours = m_minNeighbours;
   const uint32_t n = v.n;
-  const bool warm = m_desc.warmStart;
+  const bool warm = inDivergence ? m_desc.divergenceWarmStart : m_desc.warmStart;
   const auto takesPart = [&](uint32_t inI) { return !inDivergence || count[inI] >= minNeighbours; };
 
   // The source term of particle i under the current velocities: the predicted compression
@@ -102,13 +103,14 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   // The two sums of an iteration: over the pair list when the density pass built one for these
   // positions, else by walking the cells (the reference path, and the one for huge counts).
   const bool listed = m_pairs.count == n && n > 0;
-  // The listed passes read the neighbours' velocities as 16-byte records, kept beside vx, vy, vz.
+  // The listed passes read the neighbours' velocities as 16-byte records, kept beside vx, vy, vz; the
+  // fourth field is the volume, for the effects that read the records after the solve.
   if (listed) {
     m_vxyz.resize(4 * std::size_t(n));
     float* rec = m_vxyz.data();
     inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
       for (uint32_t i = inBegin; i < inEnd; ++i)
-        rec[4 * i] = v.vx[i], rec[4 * i + 1] = v.vy[i], rec[4 * i + 2] = v.vz[i], rec[4 * i + 3] = 0.0f;
+        rec[4 * i] = v.vx[i], rec[4 * i + 1] = v.vy[i], rec[4 * i + 2] = v.vz[i], rec[4 * i + 3] = v.vol[i];
     });
   }
   auto densityChange = [&](const auto& inOut) {
@@ -161,6 +163,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     ++report.iterations;
   }
 
+  m_recordsCurrent = listed;
   // Keep P for the next step's warm start; the density solve also reports the pressure p = P rho^2.
   inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     for (uint32_t i = inBegin; i < inEnd; ++i) {

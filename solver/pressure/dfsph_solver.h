@@ -59,6 +59,13 @@ class DfsphSolver {
   /// Corrects the predicted velocities so that the density after a step of inDt is rho0; writes the
   /// pressure column (p = P rho^2) for output.
   SolveReport solveDensity(const DfsphContext& inCtx, ParticleStore& ioStore, float inDt);
+  /// Makes the density pass also store each pair's distance (for effects that read the pair list).
+  void listDistances(bool inOn) { m_pairs.distances = inOn; }
+  /// The pair list and the (v, V) records as the last solve left them, if the list has distances and
+  /// no density pass has run since; empty otherwise. Valid until the velocities change.
+  ListedPairs listedAfterSolve() const {
+    return m_recordsCurrent && m_pairs.distances ? ListedPairs{&m_pairs, m_vxyz.data()} : ListedPairs{};
+  }
 
  private:
   template <class K>
@@ -71,7 +78,8 @@ class DfsphSolver {
   float m_lastDensityDt = 0.0f, m_lastDivergenceDt = 0.0f;  // the steps they were solved for
   std::vector<float> m_pressure;             // this solve's P, reused across steps
   std::vector<float> m_index;                // float(i), the pair list's index column
-  std::vector<float> m_vxyz;                 // the velocities as 16-byte records, for the listed passes
+  std::vector<float> m_vxyz;                 // (vx, vy, vz, V) records, for the listed passes
+  bool m_recordsCurrent = false;             // m_vxyz holds the velocities the last solve left
   PairList m_pairs;                          // the density pass's pairs, for both solves of the step
 };
 

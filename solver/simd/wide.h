@@ -90,6 +90,12 @@ inline void loadXyzLanes(const float* inXyzw, const int32_t* inIndex, Float1& ou
   const float* p = inXyzw + 4 * std::size_t(inIndex[0]);
   outX = p[0], outY = p[1], outZ = p[2];
 }
+/// All four fields of the W records inXyzw[4 inIndex[k] + 0..3].
+inline void loadXyzwLanes(const float* inXyzw, const int32_t* inIndex, Float1& outX, Float1& outY, Float1& outZ,
+                          Float1& outW) {
+  const float* p = inXyzw + 4 * std::size_t(inIndex[0]);
+  outX = p[0], outY = p[1], outZ = p[2], outW = p[3];
+}
 
 #if !defined(SPH_SIMD_SCALAR)
 using FloatX = xsimd::batch<float>;
@@ -226,10 +232,11 @@ inline FloatX loadLanes(const float* inBase, const int32_t* inIndex, FloatX) {
 #endif
 }
 
-/// The x, y, z of the W points inXyzw[4 inIndex[k] + 0, 1, 2] (16-byte records x, y, z, unused): one
+/// The four fields of the W 16-byte records inXyzw[4 inIndex[k] + 0..3]: one
 /// 16-byte load per lane, records k, k+4, k+8, k+12 in the 128-bit parts of register k, then the 4 x 4
 /// transpose of each 128-bit part (x0 x1 x2 x3 | x4 ... in lane order).
-inline void loadXyzLanes(const float* inXyzw, const int32_t* inIndex, FloatX& outX, FloatX& outY, FloatX& outZ) {
+inline void loadXyzwLanes(const float* inXyzw, const int32_t* inIndex, FloatX& outX, FloatX& outY, FloatX& outZ,
+                          FloatX& outW) {
   const auto rec = [&](int inK) { return _mm_loadu_ps(inXyzw + 4 * std::size_t(inIndex[inK])); };
 #if defined(__AVX512F__)
   const auto row = [&](int inK) {
@@ -244,6 +251,7 @@ inline void loadXyzLanes(const float* inXyzw, const int32_t* inIndex, FloatX& ou
   outX = _mm512_shuffle_ps(t0, t2, 0x44);
   outY = _mm512_shuffle_ps(t0, t2, 0xEE);
   outZ = _mm512_shuffle_ps(t1, t3, 0x44);
+  outW = _mm512_shuffle_ps(t1, t3, 0xEE);
 #elif defined(__AVX2__)
   const auto row = [&](int inK) { return _mm256_insertf128_ps(_mm256_castps128_ps256(rec(inK)), rec(inK + 4), 1); };
   const __m256 r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
@@ -252,14 +260,22 @@ inline void loadXyzLanes(const float* inXyzw, const int32_t* inIndex, FloatX& ou
   outX = _mm256_shuffle_ps(t0, t2, 0x44);
   outY = _mm256_shuffle_ps(t0, t2, 0xEE);
   outZ = _mm256_shuffle_ps(t1, t3, 0x44);
+  outW = _mm256_shuffle_ps(t1, t3, 0xEE);
 #else
-  alignas(64) float x[Traits<FloatX>::kWidth], y[Traits<FloatX>::kWidth], z[Traits<FloatX>::kWidth];
+  alignas(64) float x[Traits<FloatX>::kWidth], y[Traits<FloatX>::kWidth], z[Traits<FloatX>::kWidth], w[Traits<FloatX>::kWidth];
   for (int k = 0; k < Traits<FloatX>::kWidth; ++k) {
     const float* p = inXyzw + 4 * std::size_t(inIndex[k]);
-    x[k] = p[0], y[k] = p[1], z[k] = p[2];
+    x[k] = p[0], y[k] = p[1], z[k] = p[2], w[k] = p[3];
   }
   outX = FloatX::load_aligned(x), outY = FloatX::load_aligned(y), outZ = FloatX::load_aligned(z);
+  outW = FloatX::load_aligned(w);
 #endif
+}
+
+/// The x, y, z of the W records (the fourth field unused: the compiler drops its shuffle).
+inline void loadXyzLanes(const float* inXyzw, const int32_t* inIndex, FloatX& outX, FloatX& outY, FloatX& outZ) {
+  FloatX unused;
+  loadXyzwLanes(inXyzw, inIndex, outX, outY, outZ, unused);
 }
 
 using FloatW = FloatX;

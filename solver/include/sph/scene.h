@@ -37,7 +37,10 @@ struct SolverDesc {
   float densityTolerance = 0.0002f;     ///< eta: mean compression (rho* - rho0) / rho0 the density solve stops at
   float divergenceTolerance = 0.002f;   ///< eta_v: mean dt (D rho / Dt) / rho0 the divergence solve stops at
   int maxIterations = 100;              ///< per solve; reaching it is reported (kSolverNotConverged)
-  bool warmStart = true;                ///< start each solve from the last step's pressure
+  bool warmStart = true;                ///< start the density solve from the last step's pressure
+  bool divergenceWarmStart = false;     ///< start the divergence solve from its last pressure too (two
+                                        ///< more passes per step; it meets its tolerance in one iteration
+                                        ///< without, measured in PROFILING.md)
   bool divergenceSolve = true;          ///< false: density solve only (cheaper, more oscillation)
   bool pairLists = true;                ///< iterations over per-pair lists built by the density pass
                                         ///< (16 bytes per pair); false walks the cells every iteration
