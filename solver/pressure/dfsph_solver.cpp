@@ -17,6 +17,7 @@ DfsphSolver::DfsphSolver(ParticleStore& ioStore, const SolverDesc& inDesc, float
   m_alpha = ioStore.addColumn("dfsph_alpha", ColumnKind::Float, Persistence::Scratch);
   m_neighbours = ioStore.addColumn("dfsph_neighbours", ColumnKind::Float, Persistence::Scratch);
   m_delta = ioStore.addColumn("dfsph_delta", ColumnKind::Float, Persistence::Scratch);
+  m_fluidDrho = ioStore.addColumn("dfsph_fluid_drho", ColumnKind::Float, Persistence::Scratch);
   m_kappa = ioStore.addColumn("dfsph_kappa", ColumnKind::Float, Persistence::Persistent);
   m_kappaV = ioStore.addColumn("dfsph_kappa_v", ColumnKind::Float, Persistence::Persistent);
 }
@@ -45,6 +46,7 @@ void DfsphSolver::computeDensityAndFactor(const DfsphContext& inCtx, ParticleSto
     v.vol[inI] = v.m[inI] / inRho;
   };
   m_recordsCurrent = false;
+  m_fluidDrhoCurrent = false;
   // Pair lists for the iterations, unless disabled or past the float-encoded index's exact range.
   const bool lists = m_desc.pairLists && v.n < (1u << 24);
   m_pairs.count = 0;
@@ -70,6 +72,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   const float* alpha = ioStore.floats(m_alpha);
   const float* count = ioStore.floats(m_neighbours);
   float* delta = ioStore.floats(m_delta);
+  float* fluidDrho = ioStore.floats(m_fluidDrho);
   float* stored = ioStore.floats(inDivergence ? m_kappaV : m_kappa);
   const float rho0 = inCtx.walls.rho0;
   const float dt = inDt, invDt = 1.0f / inDt, invDt2 = invDt * invDt;
@@ -121,12 +124,26 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     if (listed) dfsphPressureVelocityListed<F>(inCtx.pool, m_pairs, rho0, dt, inP, v, m_vxyz.data());
     else dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, dt, inP, v);
   };
+  // The wall's share of D rho_i / Dt under the current velocities (the passes add the same term).
+  const auto wallDrho = [&](uint32_t inI) {
+    return rho0 * (v.vx[inI] * v.wgx[inI] + v.vy[inI] * v.wgy[inI] + v.vz[inI] * v.wgz[inI]);
+  };
   if (warm) {
-    densityChange([&](uint32_t inI, float inDrho) {
+    const auto warmStart = [&](uint32_t inI, float inDrho) {
       const float last = stored[inI] * warmScale;
       pressure[inI] = sourceOf(inI, inDrho) > 0.0f ? 0.5f * last : 0.0f;
       delta[inI] = pressure[inI];
-    });
+    };
+    if (!inDivergence && m_fluidDrhoCurrent) {
+      // Which particles v* compresses, without a pass: the fluid's share of D rho / Dt as the divergence
+      // solve left it plus the wall's under v*. Between the two, v changed by dt a; gravity, uniform,
+      // adds nothing to the fluid's share (v_i - v_j), so only the force effects' part is left out.
+      inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+        for (uint32_t i = inBegin; i < inEnd; ++i) warmStart(i, fluidDrho[i] + wallDrho(i));
+      });
+    } else {
+      densityChange(warmStart);
+    }
     pressureVelocity(delta);
   }
 
@@ -144,6 +161,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     // Each particle's increment is its remaining compression over its factor (B&K 2017 eq. 11);
     // an expanded particle adds nothing (the clamp rho* >= rho0 that keeps a free surface free).
     auto source = [&](uint32_t inI, float inDrho) {
+      if (inDivergence) fluidDrho[inI] = inDrho - wallDrho(inI);
       const float sPos = std::max(sourceOf(inI, inDrho), 0.0f);
       delta[inI] = sPos * alpha[inI] * invDt2;
       blockError[inI / kListBlock].value += sPos;
@@ -164,6 +182,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   }
 
   m_recordsCurrent = listed;
+  m_fluidDrhoCurrent = inDivergence;
   // Keep P for the next step's warm start; the density solve also reports the pressure p = P rho^2.
   inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     for (uint32_t i = inBegin; i < inEnd; ++i) {

@@ -74,12 +74,14 @@ class DfsphSolver {
   SolverDesc m_desc;
   float m_minNeighbours = 0.0f;
   ColumnId m_alpha, m_neighbours, m_delta;   // scratch: factor, count, this iteration's pressure increment
+  ColumnId m_fluidDrho;                      // scratch: the fluid's share of D rho / Dt after the divergence solve
   ColumnId m_kappa, m_kappaV;                // persistent: last P of the density and divergence solves
   float m_lastDensityDt = 0.0f, m_lastDivergenceDt = 0.0f;  // the steps they were solved for
   std::vector<float> m_pressure;             // this solve's P, reused across steps
   std::vector<float> m_index;                // float(i), the pair list's index column
   std::vector<float> m_vxyz;                 // (vx, vy, vz, V) records, for the listed passes
   bool m_recordsCurrent = false;             // m_vxyz holds the velocities the last solve left
+  bool m_fluidDrhoCurrent = false;           // m_fluidDrho is this step's, from its divergence solve
   PairList m_pairs;                          // the density pass's pairs, for both solves of the step
 };
 
