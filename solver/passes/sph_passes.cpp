@@ -231,8 +231,13 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
         const Vec3 now{ioV.x[i], ioV.y[i], ioV.z[i]};
         const Vec3 start = now - Vec3{ioV.vx[i], ioV.vy[i], ioV.vz[i]} * inDt;
         if (p.distanceOnly(start.x, start.y, start.z) - inRadius < 0.0f) continue;  // was inside already
+        // Bisect until the contact is known to 1e-3 of the contact distance along the path, at most 12
+        // halvings (a 2 mm move, 1 m/s at 2 ms: 11). Most crossings are the wall layer's, pressed a few
+        // micrometres in by the solve: 1-5 halvings instead of 12 (collide cost, PROFILING.md).
+        const float path = length(now - start);
+        const int halvings = std::clamp(static_cast<int>(std::ceil(std::log2(path / (1e-3f * inRadius) + 1.0f))), 1, 12);
         float lo = 0.0f, hi = 1.0f;
-        for (int k = 0; k < 12; ++k) {
+        for (int k = 0; k < halvings; ++k) {
           const float mid = 0.5f * (lo + hi);
           const Vec3 q = start + (now - start) * mid;
           (p.distanceOnly(q.x, q.y, q.z) - inRadius >= 0.0f ? lo : hi) = mid;
