@@ -63,6 +63,13 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
           outPairs->begin[i] = first;
           uint32_t n = first;
           F massAtZero(0.0f);
+          // The columns' addresses in locals: the compressed stores may alias anything, so members would be
+          // reloaded after every store.
+          int32_t* const pj = pairs->j.data();
+          float* const pgx = pairs->gx.data();
+          float* const pgy = pairs->gy.data();
+          float* const pgz = pairs->gz.data();
+          float* const pm = listedMass.data() - first;
           gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
             const F mj = simd::load<F>(m + inK);
             count += simd::select(inMask, F(1.0f), F(0.0f));
@@ -70,11 +77,11 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
             massAtZero += simd::select(inMask & (inR2 <= F(0.0f)), mj, F(0.0f));
             const auto keep = inMask & (inR2 > F(0.0f));
             const uint32_t at = n;
-            n += static_cast<uint32_t>(simd::compressStoreIndex(pairs->j.data() + at, keep, simd::load<F>(index + inK)));
-            simd::compressStore(pairs->gx.data() + at, keep, inDx);
-            simd::compressStore(pairs->gy.data() + at, keep, inDy);
-            simd::compressStore(pairs->gz.data() + at, keep, inDz);
-            simd::compressStore(listedMass.data() + (at - first), keep, mj);
+            n += static_cast<uint32_t>(simd::compressStoreIndex(pj + at, keep, simd::load<F>(index + inK)));
+            simd::compressStore(pgx + at, keep, inDx);
+            simd::compressStore(pgy + at, keep, inDy);
+            simd::compressStore(pgz + at, keep, inDz);
+            simd::compressStore(pm + at, keep, mj);
           });
           // Pad the run to whole batches with (i, x_ij = 0, m = 0): the sums below and the listed passes
           // then need no tail mask (G = 0 there; the kernel is finite at r = 0).
