@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <vector>
 
 #include "io/scene_loader.h"
 #include "physics_checks.h"
@@ -48,6 +51,80 @@ TEST(PourHeavy, TeaLeavesTheSpoutAndFillsTheCup) {
   EXPECT_GT(s.size(), 1000u) << "the spout must have poured";
   EXPECT_GT(cup, 0.8 * s.size()) << cup << " in the cup, " << flight << " in flight, " << spilled << " spilled";
   EXPECT_LT(spilled, 0.02 * s.size()) << spilled << " spilled on the table";
+}
+
+// The whole pour, step by step (Release only: ~10 s). After every step no particle centre is within s/4
+// of a wall, i.e. none is inside a shell and the contacts hold: collide keeps centres s/2 from the walls
+// at the pose of the step's start, and the teapot, tilting back at up to 1.25 rad/s from 8.4 s, ends a
+// step up to ~0.3 mm nearer (measured: 1.0 mm at the closest, against the 1.25 mm contact distance).
+// Every emitted particle is there. At the end the tea is accounted for: in the cup, in flight or
+// spilled on the table, each particle carrying m / rho0 of tea; at least 10 000 particles in the cup
+// (the real-time pour), at most 1 % spilled, and the tea in the cup holds its volume: sum
+// m / rho_i over the cup's particles within 3 % of their rest volume (measured: 0.5 % less; a solve
+// that let the tea compress would sink the level).
+TEST(PourSlow, WholePourKeepsEveryParticleOutOfTheWallsAndAccountsForTheTea) {
+  auto scene = loadScene(SPH_SCENES_DIR "/pour.json");
+  ASSERT_TRUE(scene.ok()) << scene.message();
+  auto w = test::make(scene.value());
+  ASSERT_TRUE(w);
+  const double end = scene.value().duration;
+  const float contact = 0.5f * scene.value().fluid.spacing;
+  uint64_t steps = 0;
+  float closest = 1e30f;
+  while (w->time() < end - 1e-9) {
+    const StepStatus st = w->step(static_cast<float>(end - w->time()));
+    ++steps;
+    ASSERT_EQ(st.flags & kNonFinite, 0u) << "step " << steps;
+    const ParticleStore& s = w->particles();
+    ASSERT_EQ(uint64_t(s.size()), w->stats().emitted) << "particles lost or created at step " << steps;
+    // The check itself on the world's threads: 10 000 particles x 3 solids x ~5 700 steps.
+    struct Nearest {
+      float d = 1e30f;
+      uint32_t i = 0;
+    };
+    std::vector<Nearest> nearest(TaskPool::blockCount(s.size(), 1024));
+    w->pool().parallelFor(s.size(), 1024, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+      for (uint32_t i = inBegin; i < inEnd; ++i)
+        for (const Primitive& p : w->primitives()) {
+          Vec3 n;
+          const float d = p.distance(s.floats(ParticleStore::kPosX)[i], s.floats(ParticleStore::kPosY)[i],
+                                     s.floats(ParticleStore::kPosZ)[i], n);
+          if (!(d >= nearest[inBlock].d)) nearest[inBlock] = {d, i};
+        }
+    });
+    for (const Nearest& e : nearest) {
+      closest = std::min(closest, e.d);
+      ASSERT_GE(e.d, 0.5f * contact) << "particle " << e.i << " within s/4 of a wall after step " << steps
+                                     << " at t = " << w->time() << " s: (" << s.floats(ParticleStore::kPosX)[e.i]
+                                     << ", " << s.floats(ParticleStore::kPosY)[e.i] << ", "
+                                     << s.floats(ParticleStore::kPosZ)[e.i] << ")";
+    }
+  }
+  const ParticleStore& s = w->particles();
+  const float rho0 = scene.value().fluid.restDensity;
+  uint32_t cup = 0, spilled = 0, flight = 0;
+  double cupVolume = 0.0, cupRestVolume = 0.0;
+  for (uint32_t i = 0; i < s.size(); ++i) {
+    const float x = s.floats(ParticleStore::kPosX)[i], y = s.floats(ParticleStore::kPosY)[i],
+                z = s.floats(ParticleStore::kPosZ)[i];
+    if (std::sqrt(x * x + y * y) < 0.038f && z > 0.006f && z < 0.0615f) {
+      ++cup;
+      cupVolume += s.floats(ParticleStore::kMass)[i] / s.floats(ParticleStore::kDensity)[i];
+      cupRestVolume += s.floats(ParticleStore::kMass)[i] / rho0;
+    } else if (z < 0.01f) {
+      ++spilled;
+    } else {
+      ++flight;
+    }
+  }
+  EXPECT_EQ(uint64_t(cup + spilled + flight), w->stats().emitted);
+  EXPECT_GE(cup, 10000u) << cup << " in the cup, " << flight << " in flight, " << spilled << " spilled";
+  EXPECT_LE(spilled, s.size() / 100) << spilled << " spilled on the table";
+  EXPECT_NEAR(cupVolume / cupRestVolume, 1.0, 0.03)
+      << "tea in the cup: " << cupVolume * 1e6 << " ml from its densities, " << cupRestVolume * 1e6 << " ml at rest density";
+  std::printf("whole pour: %llu steps, closest to a wall %.3f mm, %u in the cup (%.2f ml from its densities, %.2f ml at "
+              "rest density), %u in flight, %u spilled\n",
+              static_cast<unsigned long long>(steps), closest * 1e3, cup, cupVolume * 1e6, cupRestVolume * 1e6, flight, spilled);
 }
 
 // The slower, finer variant (scenes/pour_filled.json): the pot starts full and no emitter runs; the tilt
