@@ -72,7 +72,7 @@ def settings(full):
     wc = {"type": "wcsph", "speed_of_sound": 20.0, "cfl": 0.25, "max_time_step": 0.005}
     df = {"type": "dfsph", "density_tolerance": 0.0002, "cfl": 0.25, "max_time_step": 0.005}
     speeds = [10.0, 20.0, 40.0, 80.0] if full else [10.0, 20.0, 40.0]
-    tols = [0.002, 0.001, 0.0002, 0.00005, 0.00001] if full else [0.001, 0.0002, 0.00005]
+    tols = [0.005, 0.002, 0.001, 0.0002, 0.00005, 0.00001] if full else [0.005, 0.001, 0.0002, 0.00005]
     for c in speeds:
         runs.append((f"wcsph c={c:g}", dict(wc, speed_of_sound=c), 1.0, "cubic_spline", "exact"))
     for t in tols:
