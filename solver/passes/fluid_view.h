@@ -47,6 +47,9 @@ inline FluidView makeFluidView(ParticleStore& ioStore, ColumnId inPOverRho2, Col
 }
 
 /// Particles per parallel block in the neighbour passes (fixed: results do not depend on thread count).
-inline constexpr uint32_t kPassBlock = 1024;
+/// 256: the pour's 10 000 particles make 40 blocks, so the threads' last blocks end close together; with
+/// 1024 (10 blocks) the DFSPH density pass took 0.545 instead of 0.487 ms per step (twelfth session,
+/// alternating), while the 10k-1M step benchmarks stayed within their noise.
+inline constexpr uint32_t kPassBlock = 256;
 
 }  // namespace sph
