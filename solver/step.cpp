@@ -255,7 +255,7 @@ StepStatus World::stepDfsph(float inMaxDt) {
     status.divergenceIterations = static_cast<uint32_t>(r.iterations);
     m_divergenceIterations += status.divergenceIterations;
     status.divergenceError = r.error;
-    if (r.error > s.divergenceTolerance) status.flags |= kSolverNotConverged;
+    if (r.measured && r.error > s.divergenceTolerance) status.flags |= kSolverNotConverged;
   }
   timer.lap(t.divergence);
   // 4. Non-pressure forces: gravity and every force effect.
@@ -276,7 +276,7 @@ StepStatus World::stepDfsph(float inMaxDt) {
   status.densityIterations = static_cast<uint32_t>(r.iterations);
   m_densityIterations += status.densityIterations;
   status.densityError = r.error;
-  if (r.error > s.densityTolerance) status.flags |= kSolverNotConverged;
+  if (r.measured && r.error > s.densityTolerance) status.flags |= kSolverNotConverged;
   timer.lap(t.pressure);
   // 8-9. Move and collide.
   integratePosition(m_pool, v, dt);

@@ -175,8 +175,8 @@ void readFluid(Reader& ioR, const Json& inJ, FluidDesc& ioF) {
 void readSolver(Reader& ioR, const Json& inJ, SolverDesc& ioS) {
   const std::string p = "/solver";
   if (!ioR.object(inJ, p, {"type", "gamma", "speed_of_sound", "cfl", "max_time_step", "min_time_step",
-                           "density_tolerance", "divergence_tolerance", "max_iterations", "warm_start",
-                           "divergence_warm_start", "divergence_solve", "pair_lists"}))
+                           "density_tolerance", "divergence_tolerance", "max_iterations", "divergence_max_iterations",
+                           "warm_start", "divergence_warm_start", "divergence_solve", "pair_lists"}))
     return;
   const int t = ioR.choice(inJ, "type", p, {"wcsph", "dfsph"}, false);
   if (t >= 0) ioS.type = static_cast<SolverType>(t);
@@ -193,6 +193,7 @@ void readSolver(Reader& ioR, const Json& inJ, SolverDesc& ioS) {
   ioR.number(inJ, "divergence_tolerance", p, ioS.divergenceTolerance, 1e-6, 0.1, false,
              "mean dt (D rho / Dt) / rho0 the DFSPH divergence solve stops at, e.g. 0.002");
   ioR.integer(inJ, "max_iterations", p, ioS.maxIterations, 1, 10000);
+  ioR.integer(inJ, "divergence_max_iterations", p, ioS.divergenceMaxIterations, 1, 10000);
   ioR.boolean(inJ, "warm_start", p, ioS.warmStart);
   ioR.boolean(inJ, "divergence_warm_start", p, ioS.divergenceWarmStart);
   ioR.boolean(inJ, "divergence_solve", p, ioS.divergenceSolve);

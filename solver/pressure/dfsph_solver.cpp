@@ -148,6 +148,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   }
 
   const int minIterations = inDivergence ? 1 : 2;
+  const int maxIterations = inDivergence ? std::min(m_desc.divergenceMaxIterations, m_desc.maxIterations) : m_desc.maxIterations;
   const float tolerance = inDivergence ? m_desc.divergenceTolerance : m_desc.densityTolerance;
   // One sum per list sub-block (a cell-walk block covers several, all on its thread), each on a cache
   // line of its own: the threads add to neighbouring sums on every particle.
@@ -170,7 +171,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     double sum = 0;
     for (const BlockSum& e : blockError) sum += e.value;
     report.error = n > 0 ? static_cast<float>(sum / (double(n) * rho0)) : 0.0f;
-    if ((report.iterations >= minIterations && report.error <= tolerance) || report.iterations >= m_desc.maxIterations)
+    if ((report.iterations >= minIterations && report.error <= tolerance) || report.iterations >= maxIterations)
       break;
     pressureVelocity(delta);
     // A loop of its own: adding it inside the velocity pass (one barrier less) made the density solve
@@ -179,6 +180,15 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
       for (uint32_t i = inBegin; i < inEnd; ++i) pressure[i] += delta[i];
     });
     ++report.iterations;
+    // At the divergence solve's own cap no iteration can follow, so the pass that would measure this
+    // one's result is skipped: the report keeps the error before it (and raises no flag). At a cap of one
+    // (the pour) that saves a density-change pass per step (PROFILING.md, twelfth session); the density
+    // solve's warm start then reads the fluid share of D rho / Dt from before this iteration. The density
+    // solve always measures, so reaching its cap is reported.
+    if (inDivergence && report.iterations >= maxIterations) {
+      report.measured = false;
+      break;
+    }
   }
 
   m_recordsCurrent = listed;

@@ -36,6 +36,7 @@ namespace sph {
 struct SolveReport {
   int iterations = 0;   ///< Jacobi iterations (each one density-change pass and one velocity pass)
   float error = 0.0f;   ///< final mean error: compression (rho* - rho0) / rho0, or dt (D rho / Dt) / rho0
+  bool measured = true; ///< error is after the last iteration (false: before it, the cap skipped the check)
 };
 
 /// Everything a solve reads: the step's view, grid, pool, walls and kernel.

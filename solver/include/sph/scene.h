@@ -37,6 +37,8 @@ struct SolverDesc {
   float densityTolerance = 0.0002f;     ///< eta: mean compression (rho* - rho0) / rho0 the density solve stops at
   float divergenceTolerance = 0.002f;   ///< eta_v: mean dt (D rho / Dt) / rho0 the divergence solve stops at
   int maxIterations = 100;              ///< per solve; reaching it is reported (kSolverNotConverged)
+  int divergenceMaxIterations = 100;    ///< the divergence solve's own cap; at 1 it takes exactly one
+                                        ///< iteration and skips the pass that would measure its result
   bool warmStart = true;                ///< start the density solve from the last step's pressure
   bool divergenceWarmStart = false;     ///< start the divergence solve from its last pressure too (two
                                         ///< more passes per step; it meets its tolerance in one iteration
