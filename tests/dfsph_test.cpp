@@ -190,6 +190,29 @@ TEST(Dfsph, ViscosityOverThePairListGivesTheCellWalksSum) {
   EXPECT_LT(worst, 1e-5f) << "largest difference in a velocity (m/s) after two steps";
 }
 
+TEST(Dfsph, ADivergenceCapOfOneTakesOneIterationAndSkipsItsCheck) {
+  // divergence_max_iterations = 1: every divergence solve (from the second step) takes exactly one
+  // iteration, even at a tolerance it cannot meet in one (uncapped, 1e-6 takes 3-100), and raises no
+  // not-converged flag since it does not measure that iteration's result. The dam break stays sane.
+  SceneDesc scene = dfsphDamBreak(0.04f);
+  scene.solver.divergenceTolerance = 1e-6f;
+  scene.solver.divergenceMaxIterations = 1;
+  auto w = make(scene);
+  const uint32_t n = w->particles().size();
+  const double budget = energyBudget(*w, 0.0f);
+  for (int k = 0; k < 40; ++k) {
+    const StepStatus s = w->step(1.0f);
+    if (k == 0) continue;  // no divergence solve before the first move
+    EXPECT_EQ(s.divergenceIterations, 1u) << "step " << k;
+    EXPECT_EQ(s.flags & kSolverNotConverged, 0u) << "step " << k;
+  }
+  expectSane(*w, n, budget);
+  scene.solver.divergenceMaxIterations = 100;
+  auto uncapped = make(scene);
+  uncapped->step(1.0f);
+  EXPECT_GT(uncapped->step(1.0f).divergenceIterations, 1u) << "the tolerance must need more than one iteration";
+}
+
 TEST(Dfsph, MomentumIsConservedWithoutGravityOrColliders) {
   SceneDesc scene = test::blockScene({0, 0, 0}, {0.2f, 0.2f, 0.2f}, 0.02f);
   scene.gravity = {0, 0, 0};
