@@ -127,6 +127,11 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
   });
 }
 
+/// The walls' share of D rho_i / Dt under the current velocities, rho0 v_i . grad Phi_i (static walls).
+inline float wallDensityChange(const FluidView& inV, uint32_t inI, float inRho0) {
+  return inRho0 * (inV.vx[inI] * inV.wgx[inI] + inV.vy[inI] * inV.wgy[inI] + inV.vz[inI] * inV.wgz[inI]);
+}
+
 /// D rho_i / Dt for every particle (B&K 2017 eq. 9), against static walls. inOut(i, drho).
 template <class F, class K, class Out>
 void dfsphDensityChange(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, float inRho0,
@@ -145,8 +150,7 @@ void dfsphDensityChange(const TaskPool& inPool, const CellGrid& inGrid, const K&
                                            (vzi - simd::load<F>(gather.col(3) + inK)) * inDz));
           sum = simd::fma(s, dv, sum);
         });
-        const float wall = inRho0 * (inV.vx[i] * inV.wgx[i] + inV.vy[i] * inV.wgy[i] + inV.vz[i] * inV.wgz[i]);
-        inOut(i, simd::reduceAdd(sum) + wall);
+        inOut(i, simd::reduceAdd(sum) + wallDensityChange(inV, i, inRho0));
       }
     }
   });
@@ -183,8 +187,7 @@ void dfsphDensityChangeListed(const TaskPool& inPool, const PairList& inPairs, f
         simd::loadXyzLanes(inVxyz, inJ, vxj, vyj, vzj);
         sum = simd::fma(vxi - vxj, inGx, simd::fma(vyi - vyj, inGy, simd::fma(vzi - vzj, inGz, sum)));
       });
-      const float wall = inRho0 * (inV.vx[i] * inV.wgx[i] + inV.vy[i] * inV.wgy[i] + inV.vz[i] * inV.wgz[i]);
-      inOut(i, simd::reduceAdd(sum) + wall);
+      inOut(i, simd::reduceAdd(sum) + wallDensityChange(inV, i, inRho0));
     }
   });
 }

@@ -124,10 +124,6 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     if (listed) dfsphPressureVelocityListed<F>(inCtx.pool, m_pairs, rho0, dt, inP, v, m_vxyz.data());
     else dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, dt, inP, v);
   };
-  // The wall's share of D rho_i / Dt under the current velocities (the passes add the same term).
-  const auto wallDrho = [&](uint32_t inI) {
-    return rho0 * (v.vx[inI] * v.wgx[inI] + v.vy[inI] * v.wgy[inI] + v.vz[inI] * v.wgz[inI]);
-  };
   if (warm) {
     const auto warmStart = [&](uint32_t inI, float inDrho) {
       const float last = stored[inI] * warmScale;
@@ -139,7 +135,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
       // solve left it plus the wall's under v*. Between the two, v changed by dt a; gravity, uniform,
       // adds nothing to the fluid's share (v_i - v_j), so only the force effects' part is left out.
       inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-        for (uint32_t i = inBegin; i < inEnd; ++i) warmStart(i, fluidDrho[i] + wallDrho(i));
+        for (uint32_t i = inBegin; i < inEnd; ++i) warmStart(i, fluidDrho[i] + wallDensityChange(v, i, rho0));
       });
     } else {
       densityChange(warmStart);
@@ -162,7 +158,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     // Each particle's increment is its remaining compression over its factor (B&K 2017 eq. 11);
     // an expanded particle adds nothing (the clamp rho* >= rho0 that keeps a free surface free).
     auto source = [&](uint32_t inI, float inDrho) {
-      if (inDivergence) fluidDrho[inI] = inDrho - wallDrho(inI);
+      if (inDivergence) fluidDrho[inI] = inDrho - wallDensityChange(v, inI, rho0);
       const float sPos = std::max(sourceOf(inI, inDrho), 0.0f);
       delta[inI] = sPos * alpha[inI] * invDt2;
       blockError[inI / kListBlock].value += sPos;
