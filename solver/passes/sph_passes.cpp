@@ -230,11 +230,17 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
         if (d0 - inRadius >= 0.0f) continue;
         const Vec3 now{ioV.x[i], ioV.y[i], ioV.z[i]};
         const Vec3 start = now - Vec3{ioV.vx[i], ioV.vy[i], ioV.vz[i]} * inDt;
-        if (p.distanceOnly(start.x, start.y, start.z) - inRadius < 0.0f) continue;  // was inside already
-        // Bisect until the contact is known to 1e-3 of the contact distance along the path, at most 12
-        // halvings (a 2 mm move, 1 m/s at 2 ms: 11). Most crossings are the wall layer's, pressed a few
-        // micrometres in by the solve: 1-5 halvings instead of 12 (collide cost, PROFILING.md).
+        const float dStart = p.distanceOnly(start.x, start.y, start.z);
+        if (dStart - inRadius < 0.0f) continue;  // was inside already
+        // Still outside the solid, after a path too short to have been inside it on the way: entering and
+        // leaving again takes at least (d_start + d_end - 2 jump) / L of path. The sweeps' projection along
+        // the normal is then exact, and no bisection is needed. This is most contacts: the wall layer,
+        // pressed a few micrometres in by the solve (collide cost, PROFILING.md, thirteenth session).
         const float path = length(now - start);
+        const float rounding = 1e-6f * (std::abs(now.x) + std::abs(now.y) + std::abs(now.z)) + 1e-4f * inRadius;
+        if (d0 > 0.0f && dStart + d0 > p.lipschitz() * path * 1.001f + 2.0f * (p.jump() + rounding)) continue;
+        // Bisect until the contact is known to 1e-3 of the contact distance along the path, at most 12
+        // halvings (a 2 mm move, 1 m/s at 2 ms: 11).
         const int halvings = std::clamp(static_cast<int>(std::ceil(std::log2(path / (1e-3f * inRadius) + 1.0f))), 1, 12);
         float lo = 0.0f, hi = 1.0f;
         for (int k = 0; k < halvings; ++k) {
