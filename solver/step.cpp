@@ -118,9 +118,12 @@ float World::chooseTimeStep(float inMaxDt, StepStatus& ioStatus) {
   const SolverDesc& s = m_scene.solver;
   if (s.type == SolverType::Dfsph) {
     // Incompressible: no sound speed, only the particle's own motion over the step (B&K 2015 sec. 5:
-    // CFL on the velocity after the step's acceleration, here bounded by v + |a| dt_max).
-    const float vStep = std::sqrt(motion.maxV2) + std::sqrt(motion.maxA2) * std::min(s.maxTimeStep, inMaxDt);
-    float stable = vStep > 0.0f ? s.cfl * m_h / vStep : 1e30f;
+    // CFL on the velocity after the step's acceleration). With |v + a dt| <= v + a dt, the largest dt with
+    // dt (v + a dt) <= cfl h is the positive root 2 cfl h / (v + sqrt(v^2 + 4 a cfl h)); any shorter step
+    // keeps the bound. (Before the thirteenth session: v + a dt_max, a longer step than the one taken.)
+    const float v0 = std::sqrt(motion.maxV2), a0 = std::sqrt(motion.maxA2), reach = s.cfl * m_h;
+    const float root = v0 + std::sqrt(v0 * v0 + 4.0f * a0 * reach);
+    float stable = root > 0.0f ? 2.0f * reach / root : 1e30f;
     if (motion.maxA2 > 0.0f) stable = std::min(stable, 0.25f * std::sqrt(m_h / std::sqrt(motion.maxA2)));
     for (const auto& e : m_effects) stable = std::min(stable, e->maxTimeStep(m_h));
     ioStatus.stableDt = stable;

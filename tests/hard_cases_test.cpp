@@ -92,7 +92,10 @@ TEST_P(HardCase, FarTooLargeRequestedStepIsCappedAndReported) {
   const StepStatus st = w->step(1.0f);
   EXPECT_TRUE(st.flags & kDtCapped);
   EXPECT_LE(st.dt, st.stableDt);
-  EXPECT_LT(st.dt, 0.01f);
+  // At rest under gravity the force criterion (Monaghan 1992) bounds both solvers: 0.25 sqrt(h / g),
+  // 23 ms here, against the 500 ms allowed and the 1 s asked.
+  const float h = scene.fluid.spacing * scene.fluid.supportFactor;
+  EXPECT_LE(st.dt, 0.25f * std::sqrt(h / 9.81f) * 1.0001f);
   StepStatus all = w->advanceTo(0.5);
   EXPECT_TRUE(all.flags & kDtCapped);
   expectSane(*w, n, budget);
