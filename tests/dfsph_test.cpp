@@ -158,8 +158,9 @@ TEST(Dfsph, PairListsGiveTheCellWalksResult) {
 TEST(Dfsph, ViscosityOverThePairListGivesTheCellWalksSum) {
   // From the second step on (the first has no divergence solve), viscosity sums over the divergence
   // solve's pair list and (v, V) records instead of walking the cells. With random velocities for it to
-  // damp, two steps of the listed and the walked world agree to rounding (measured: 3.6e-6 m/s); dropping
-  // V_j blows the step up (dt 16 us), and a weight 10 % off would move velocities by ~6e-4 m/s.
+  // damp, two steps of the listed and the walked world agree to the list's fixed-point G_ij (measured:
+  // 6.0e-5 m/s; 3.6e-6 m/s with float G); dropping V_j blows the step up (dt 16 us), and a weight 10 %
+  // off would move velocities by ~6e-4 m/s.
   SceneDesc scene = dfsphDamBreak(0.04f);
   scene.effects.push_back({"viscosity", {{"nu", 0.01f}}});
   std::unique_ptr<World> worlds[2];
@@ -187,7 +188,7 @@ TEST(Dfsph, ViscosityOverThePairListGivesTheCellWalksSum) {
       worst = std::max(worst, std::abs(p.floats(c)[i] - q.floats(c)[i]));
   }
   EXPECT_GT(moved, 0.01f) << "the steps changed nothing to compare";
-  EXPECT_LT(worst, 1e-5f) << "largest difference in a velocity (m/s) after two steps";
+  EXPECT_LT(worst, 2e-4f) << "largest difference in a velocity (m/s) after two steps";
 }
 
 TEST(Dfsph, ADivergenceCapOfOneTakesOneIterationAndSkipsItsCheck) {

@@ -2,7 +2,9 @@
 // times over positions that do not move (DFSPH's Jacobi iterations: Bender & Koschier 2017 sec. 4 solve
 // with x fixed, so W_ij and grad W_ij are the same in every iteration; SPlisHSPlasH keeps neighbour lists
 // for the same reason). A pass that builds it (the density pass, which visits every pair anyway) writes,
-// per pair, the neighbour's index and G_ij = m_j grad W_ij (16 bytes); an iteration then reads
+// per pair, the neighbour's index and G_ij = m_j grad W_ij, its components in 16-bit fixed point with
+// the list's step gStep (10 bytes in all; the largest |G| is 32 767 steps, so a component is within
+// 1.5e-5 of the largest |G| of its float value, and G_ji = -G_ij holds exactly); an iteration then reads
 // contiguous pairs and gathers only the neighbour's changing value (velocity or pressure) instead of
 // re-packing and re-testing all candidates of the 27 cells. Each particle's run is padded to a whole
 // number of batches with pairs (i, i, G = 0), which add nothing, so a pass reads whole batches with no
@@ -22,8 +24,8 @@ namespace sph {
 /// The pairs of the particles of one pass block; a cache line of its own, since its size is written per
 /// particle while the neighbouring block fills on the other thread.
 struct alignas(64) PairBlock {
-  std::vector<int32_t> j;         ///< neighbour index
-  std::vector<float> gx, gy, gz;  ///< m_j grad W_ij
+  std::vector<int32_t> j;           ///< neighbour index
+  std::vector<int16_t> gx, gy, gz;  ///< m_j grad W_ij in steps of PairList::gStep
   std::vector<float> r;           ///< |x_ij|, only when the list is built with distances (else empty)
   uint32_t size = 0;              ///< pairs written
 
@@ -33,7 +35,7 @@ struct alignas(64) PairBlock {
     const std::size_t need = std::size_t(size) + inMore + simd::kWidthW;
     if (j.size() >= need && (!inDistances || r.size() >= need)) return;
     const std::size_t cap = need * 3 / 2;
-    j.resize(cap, 0), gx.resize(cap, 0.0f), gy.resize(cap, 0.0f), gz.resize(cap, 0.0f);
+    j.resize(cap, 0), gx.resize(cap, 0), gy.resize(cap, 0), gz.resize(cap, 0);
     if (inDistances) r.resize(cap, 0.0f);
   }
 };
@@ -43,6 +45,7 @@ struct PairList {
   std::vector<PairBlock> blocks;
   std::vector<uint32_t> begin, end;  ///< per particle: its pairs in its block (end - begin: whole batches)
   uint32_t count = 0;                ///< particles the list was built for (0 = not built)
+  float gStep = 1.0f;                ///< G_ij per fixed-point unit
   bool distances = false;            ///< the builder also writes each pair's |x_ij| (PairBlock::r), for
                                      ///< radial weights other than the kernel's (a viscosity Laplacian)
 

@@ -37,7 +37,9 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
   inPool.parallelFor(inV.n, kPassBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     CellGather<F, 2> gather(inGrid, inV.x, inV.y, inV.z, {inV.m, inIndex});
     PairBlock* pairs = outPairs ? &outPairs->blocks[inBlock] : nullptr;
-    std::vector<float> listedMass;  // m_j of the pairs being listed for particle i
+    // m_j and x_ij of the pairs being listed for particle i, as floats until G_ij is stored
+    std::vector<float> listedMass, listedX, listedY, listedZ;
+    const F invStep(outPairs ? 1.0f / outPairs->gStep : 1.0f);
     for (uint32_t i = inBegin; i < inEnd;) {
       const uint32_t groupEnd = gather.gather(i, inEnd);
       const float* m = gather.col(0);
@@ -58,7 +60,9 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
           // x_ij, then evaluate the kernel on the list alone: its square root and (cubic spline) division
           // cost more than the distance test, and four in five candidates are not neighbours.
           pairs->reserve(gather.count(), outPairs->distances);
-          if (listedMass.size() < std::size_t(gather.count()) + 2 * W) listedMass.resize(std::size_t(gather.count()) * 2 + 2 * W);
+          if (listedMass.size() < std::size_t(gather.count()) + 2 * W) {
+            for (auto* v : {&listedMass, &listedX, &listedY, &listedZ}) v->resize(std::size_t(gather.count()) * 2 + 2 * W);
+          }
           const uint32_t first = pairs->size;
           outPairs->begin[i] = first;
           uint32_t n = first;
@@ -66,9 +70,9 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
           // The columns' addresses in locals: the compressed stores may alias anything, so members would be
           // reloaded after every store.
           int32_t* const pj = pairs->j.data();
-          float* const pgx = pairs->gx.data();
-          float* const pgy = pairs->gy.data();
-          float* const pgz = pairs->gz.data();
+          float* const pgx = listedX.data() - first;
+          float* const pgy = listedY.data() - first;
+          float* const pgz = listedZ.data() - first;
           float* const pm = listedMass.data() - first;
           gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
             const F mj = simd::load<F>(m + inK);
@@ -87,23 +91,22 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
           // then need no tail mask (G = 0 there; the kernel is finite at r = 0).
           for (; (n - first) % W != 0; ++n) {
             pairs->j[n] = static_cast<int32_t>(i);
-            pairs->gx[n] = pairs->gy[n] = pairs->gz[n] = 0.0f;
-            listedMass[n - first] = 0.0f;
+            pgx[n] = pgy[n] = pgz[n] = pm[n] = 0.0f;
           }
           pairs->size = n;
           outPairs->end[i] = n;
-          // The kernel over the listed pairs; x_ij is overwritten by G_ij = m_j grad W_ij.
+          // The kernel over the listed pairs; the list keeps G_ij = m_j grad W_ij in fixed point (the sums
+          // here, and so the factor, use the floats).
           for (uint32_t k = first; k < n; k += W) {
-            const F dx = simd::load<F>(pairs->gx.data() + k), dy = simd::load<F>(pairs->gy.data() + k),
-                    dz = simd::load<F>(pairs->gz.data() + k);
+            const F dx = simd::load<F>(pgx + k), dy = simd::load<F>(pgy + k), dz = simd::load<F>(pgz + k);
             const F r2 = simd::fma(dz, dz, simd::fma(dy, dy, dx * dx)), r = simd::sqrt(r2);
             if (outPairs->distances) simd::storeU(pairs->r.data() + k, r);
-            const F s = kernelSums(simd::load<F>(listedMass.data() + (k - first)), r2, r);
+            const F s = kernelSums(simd::load<F>(pm + k), r2, r);
             const F sx = s * dx, sy = s * dy, sz = s * dz;
             gx += sx, gy += sy, gz += sz;
-            simd::storeU(pairs->gx.data() + k, sx);
-            simd::storeU(pairs->gy.data() + k, sy);
-            simd::storeU(pairs->gz.data() + k, sz);
+            simd::storeFixed16(pairs->gx.data() + k, sx * invStep);
+            simd::storeFixed16(pairs->gy.data() + k, sy * invStep);
+            simd::storeFixed16(pairs->gz.data() + k, sz * invStep);
           }
           rhoAtZero = simd::reduceAdd(massAtZero) * inKernel.w0;
         } else {
@@ -165,11 +168,12 @@ static_assert(kPassBlock % kListBlock == 0, "a list sub-block lies in one pair b
 /// Calls inFn(index, gx, gy, gz) for each W-pair batch of particle i's pairs in inBlock: index points at
 /// the batch's W neighbour indices (runs are padded to whole batches).
 template <class F, class Fn>
-inline void forEachPair(const PairBlock& inBlock, uint32_t inBegin, uint32_t inEnd, Fn&& inFn) {
+inline void forEachPair(const PairBlock& inBlock, float inStep, uint32_t inBegin, uint32_t inEnd, Fn&& inFn) {
   constexpr int W = simd::Traits<F>::kWidth;
+  const F step(inStep);
   for (uint32_t k = inBegin; k < inEnd; k += W)
-    inFn(inBlock.j.data() + k, simd::load<F>(inBlock.gx.data() + k), simd::load<F>(inBlock.gy.data() + k),
-         simd::load<F>(inBlock.gz.data() + k));
+    inFn(inBlock.j.data() + k, step * simd::loadFixed16(inBlock.gx.data() + k, F{}),
+         step * simd::loadFixed16(inBlock.gy.data() + k, F{}), step * simd::loadFixed16(inBlock.gz.data() + k, F{}));
 }
 
 /// dfsphDensityChange over the pairs of the last density pass (positions unchanged since); inVxyz holds
@@ -182,7 +186,7 @@ void dfsphDensityChangeListed(const TaskPool& inPool, const PairList& inPairs, f
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       const F vxi(inV.vx[i]), vyi(inV.vy[i]), vzi(inV.vz[i]);
       F sum(0.0f);
-      forEachPair<F>(pairs, inPairs.begin[i], inPairs.end[i], [&](const int32_t* inJ, F inGx, F inGy, F inGz) {
+      forEachPair<F>(pairs, inPairs.gStep, inPairs.begin[i], inPairs.end[i], [&](const int32_t* inJ, F inGx, F inGy, F inGz) {
         F vxj, vyj, vzj;
         simd::loadXyzLanes(inVxyz, inJ, vxj, vyj, vzj);
         sum = simd::fma(vxi - vxj, inGx, simd::fma(vyi - vyj, inGy, simd::fma(vzi - vzj, inGz, sum)));
@@ -202,7 +206,7 @@ void dfsphPressureVelocityListed(const TaskPool& inPool, const PairList& inPairs
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       const F pi(inP[i]);
       F ax(0.0f), ay(0.0f), az(0.0f);
-      forEachPair<F>(pairs, inPairs.begin[i], inPairs.end[i], [&](const int32_t* inJ, F inGx, F inGy, F inGz) {
+      forEachPair<F>(pairs, inPairs.gStep, inPairs.begin[i], inPairs.end[i], [&](const int32_t* inJ, F inGx, F inGy, F inGz) {
         const F s = pi + simd::loadLanes(inP, inJ, F{});
         ax = simd::fma(s, inGx, ax);
         ay = simd::fma(s, inGy, ay);

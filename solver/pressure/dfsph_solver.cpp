@@ -2,12 +2,26 @@
 #include "pressure/dfsph_solver.h"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "passes/dfsph_passes.h"
 #include "passes/wall_term.h"
 
 namespace sph {
+
+namespace {
+/// The largest |grad W| over the support, sampled finely (4 096 points), with 1 % to spare.
+template <class K>
+float largestKernelGradient(const K& inKernel) {
+  float top = 0.0f;
+  for (int k = 1; k <= 4096; ++k) {
+    const float r = inKernel.h * float(k) / 4096.0f;
+    top = std::max(top, std::abs(inKernel.gradScale(simd::Float1(r)).v) * r);
+  }
+  return 1.01f * top;
+}
+}  // namespace
 
 DfsphSolver::DfsphSolver(ParticleStore& ioStore, const SolverDesc& inDesc, float inExpectedNeighbours)
     : m_desc(inDesc),
@@ -57,6 +71,17 @@ void DfsphSolver::computeDensityAndFactor(const DfsphContext& inCtx, ParticleSto
     for (std::size_t i = from; i < m_index.size(); ++i) m_index[i] = static_cast<float>(i);
   }
   PairList* pairs = lists ? &m_pairs : nullptr;
+  if (lists) {
+    // The fixed-point step of G_ij: the largest |m_j grad W| in 32 767 steps.
+    if (m_gradRadius != inCtx.grid.radius()) {
+      m_gradRadius = inCtx.grid.radius();
+      m_maxGrad = inCtx.kernel == KernelType::CubicSpline ? largestKernelGradient(CubicSpline(m_gradRadius))
+                                                          : largestKernelGradient(WendlandC2(m_gradRadius));
+    }
+    float maxMass = 0.0f;
+    for (uint32_t i = 0; i < v.n; ++i) maxMass = std::max(maxMass, v.m[i]);
+    m_pairs.gStep = maxMass > 0.0f ? maxMass * m_maxGrad / 32767.0f : 1.0f;
+  }
   if (inCtx.kernel == KernelType::CubicSpline) {
     dfsphDensityAndFactor<F>(inCtx.pool, inCtx.grid, CubicSpline(inCtx.grid.radius()), v, m_index.data(), wall, out, pairs);
   } else {

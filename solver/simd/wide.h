@@ -97,6 +97,14 @@ inline void loadXyzwLanes(const float* inXyzw, const int32_t* inIndex, Float1& o
   outX = p[0], outY = p[1], outZ = p[2], outW = p[3];
 }
 
+/// 16-bit fixed point (the pair list's G_ij): the value in units of its step, rounded to nearest and
+/// saturated at +-32767; loading gives the units back as floats (the caller multiplies by the step).
+inline Float1 loadFixed16(const int16_t* inP, Float1) { return {static_cast<float>(*inP)}; }
+inline void storeFixed16(int16_t* outP, Float1 inV) {
+  const float c = inV.v > 32767.0f ? 32767.0f : (inV.v < -32767.0f ? -32767.0f : inV.v);
+  *outP = static_cast<int16_t>(std::lrint(c));
+}
+
 #if !defined(SPH_SIMD_SCALAR)
 using FloatX = xsimd::batch<float>;
 using MaskX = FloatX::batch_bool_type;
@@ -269,6 +277,31 @@ inline void loadXyzwLanes(const float* inXyzw, const int32_t* inIndex, FloatX& o
   }
   outX = FloatX::load_aligned(x), outY = FloatX::load_aligned(y), outZ = FloatX::load_aligned(z);
   outW = FloatX::load_aligned(w);
+#endif
+}
+
+inline FloatX loadFixed16(const int16_t* inP, FloatX) {
+#if defined(__AVX512F__)
+  return _mm512_cvtepi32_ps(_mm512_cvtepi16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(inP))));
+#elif defined(__AVX2__)
+  return _mm256_cvtepi32_ps(_mm256_cvtepi16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(inP))));
+#else
+  alignas(64) float lanes[Traits<FloatX>::kWidth];
+  for (int k = 0; k < Traits<FloatX>::kWidth; ++k) lanes[k] = static_cast<float>(inP[k]);
+  return FloatX::load_aligned(lanes);
+#endif
+}
+inline void storeFixed16(int16_t* outP, FloatX inV) {
+  const FloatX c = xsimd::min(xsimd::max(inV, FloatX(-32767.0f)), FloatX(32767.0f));
+#if defined(__AVX512F__)
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(outP), _mm512_cvtepi32_epi16(_mm512_cvtps_epi32(c)));
+#elif defined(__AVX2__)
+  const __m256i q = _mm256_cvtps_epi32(c);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(outP), _mm_packs_epi32(_mm256_castsi256_si128(q), _mm256_extracti128_si256(q, 1)));
+#else
+  alignas(64) float lanes[Traits<FloatX>::kWidth];
+  c.store_aligned(lanes);
+  for (int k = 0; k < Traits<FloatX>::kWidth; ++k) outP[k] = static_cast<int16_t>(std::lrint(lanes[k]));
 #endif
 }
 
