@@ -1,6 +1,8 @@
 // The SIMD batch type against width 1: tail masks, selects and reductions agree lane for lane.
 #include "simd/wide.h"
 
+#include <algorithm>
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -44,28 +46,31 @@ TEST(Wide, CountAndMaxAgree) {
 }
 
 /// Lane k of inV (through a store, so the test does not trust any lane accessor of the code under test).
-inline float laneOf(simd::FloatW inV, int inK) {
-  alignas(64) float lanes[simd::kWidthW];
+template <class F>
+inline float laneOf(F inV, int inK) {
+  alignas(64) float lanes[16];
   simd::storeU(lanes, inV);
   return lanes[inK];
 }
 
 // The listed passes' neighbour loads: every lane must hold the value of its own index, in lane order
-// (a transposition that swaps two lanes would still sum to the right total over a whole run).
-TEST(Wide, LaneLoadsReadEachLanesOwnIndex) {
-  constexpr int W = simd::kWidthW;
+// (a transposition that swaps two lanes would still sum to the right total over a whole run). For the
+// build's batch and for the pair list's (8 lanes in an AVX-512 build).
+template <class F>
+void expectLaneLoadsReadEachLanesOwnIndex() {
+  constexpr int W = simd::Traits<F>::kWidth;
   const int n = 97;
   std::vector<float> value(n), xyzw(4 * n);
   for (int i = 0; i < n; ++i) {
     value[i] = 1.5f * float(i) - 20.0f;
     xyzw[4 * i] = float(i), xyzw[4 * i + 1] = 1000.0f + float(i), xyzw[4 * i + 2] = -float(i) - 0.5f;
-    xyzw[4 * i + 3] = 1e30f;  // the unused slot must not leak into x, y or z
+    xyzw[4 * i + 3] = 1e30f + float(i);  // the fourth field only where asked for
   }
   std::vector<int32_t> index(W);
   for (int trial = 0; trial < 50; ++trial) {
     for (int k = 0; k < W; ++k) index[k] = (trial * 31 + k * 17 + k * k * 5) % n;
-    const simd::FloatW p = simd::loadLanes(value.data(), index.data(), simd::FloatW{});
-    simd::FloatW x, y, z;
+    const F p = simd::loadLanes(value.data(), index.data(), F{});
+    F x, y, z, w;
     simd::loadXyzLanes(xyzw.data(), index.data(), x, y, z);
     for (int k = 0; k < W; ++k) {
       const int j = index[k];
@@ -74,6 +79,41 @@ TEST(Wide, LaneLoadsReadEachLanesOwnIndex) {
       ASSERT_EQ(laneOf(y, k), xyzw[4 * j + 1]) << "lane " << k;
       ASSERT_EQ(laneOf(z, k), xyzw[4 * j + 2]) << "lane " << k;
     }
+    simd::loadXyzwLanes(xyzw.data(), index.data(), x, y, z, w);
+    for (int k = 0; k < W; ++k) ASSERT_EQ(laneOf(w, k), xyzw[4 * index[k] + 3]) << "lane " << k;
+  }
+}
+
+TEST(Wide, LaneLoadsReadEachLanesOwnIndex) {
+  expectLaneLoadsReadEachLanesOwnIndex<simd::FloatW>();
+  expectLaneLoadsReadEachLanesOwnIndex<simd::FloatP>();
+}
+
+// The pair list's G_ij in 16-bit fixed point: rounded to the nearest step, saturated at +-32767, the same
+// for -v as for v (so G_ji = -G_ij survives), and read back lane by lane.
+TEST(Wide, FixedPointPairVectorsRoundSaturateAndStaySymmetric) {
+  using P = simd::FloatP;
+  constexpr int W = simd::kWidthP;
+  alignas(64) float in[16];
+  for (int trial = 0; trial < 20; ++trial) {
+    for (int k = 0; k < W; ++k) in[k] = (trial % 2 ? -1.0f : 1.0f) * (float(k * 4099 + trial * 37) * 0.73f - 9000.0f);
+    in[0] = 40000.0f + float(trial);  // beyond the range
+    int16_t q[16], qn[16];
+    const P v = simd::load<P>(in);
+    simd::storeFixed16(q, v);
+    simd::storeFixed16(qn, P(0.0f) - v);
+    const P back = simd::loadFixed16(q, P{});
+    for (int k = 0; k < W; ++k) {
+      const float expected = std::max(-32767.0f, std::min(32767.0f, std::nearbyint(in[k])));
+      ASSERT_EQ(float(q[k]), expected) << "lane " << k << " of " << in[k];
+      ASSERT_EQ(int(qn[k]), -int(q[k])) << "lane " << k;
+      ASSERT_EQ(laneOf(back, k), expected) << "lane " << k;
+    }
+    EXPECT_FLOAT_EQ(simd::reduceAdd(back), [&] {
+      float sum = 0.0f;
+      for (int k = 0; k < W; ++k) sum += float(q[k]);
+      return sum;
+    }());
   }
 }
 

@@ -40,7 +40,7 @@ void sumVelocityDifferencesListed(const EffectContext& inCtx, const Weight& inWe
 
 template <class F, class Weight, class Out>
 void sumVelocityDifferences(const EffectContext& inCtx, const Weight& inWeight, const Out& inOut) {
-  if (inCtx.listed.pairs) return sumVelocityDifferencesListed<F>(inCtx, inWeight, inOut);
+  if (inCtx.listed.pairs) return sumVelocityDifferencesListed<simd::FloatP>(inCtx, inWeight, inOut);
   const FluidView& v = inCtx.view;
   inCtx.pool.parallelFor(v.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     CellGather<F, 4> gather(inCtx.grid, v.x, v.y, v.z, {v.vol, v.vx, v.vy, v.vz});

@@ -28,7 +28,7 @@ class ViscosityMuller2003 final : public Effect {
     const ViscosityLaplacian lap(inCtx.h);
     const float nu = m_nu;
     sumVelocityDifferences<F>(
-        inCtx, [&](F inR) { return lap.lap(inR); },
+        inCtx, [&](auto inR) { return lap.lap(inR); },
         [&](uint32_t inI, float inSx, float inSy, float inSz) {
           v.ax[inI] += nu * inSx;
           v.ay[inI] += nu * inSy;

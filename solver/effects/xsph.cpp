@@ -35,7 +35,7 @@ class Xsph final : public Effect {
     float* oz = m_store.floats(m_out[2]);
     const float c = m_c;
     sumVelocityDifferences<F>(
-        inCtx, [&](F inR) { return inKernel.w(inR); },
+        inCtx, [&](auto inR) { return inKernel.w(inR); },
         [&](uint32_t inI, float inSx, float inSy, float inSz) {
           ox[inI] = v.vx[inI] + c * inSx;
           oy[inI] = v.vy[inI] + c * inSy;

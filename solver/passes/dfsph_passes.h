@@ -33,13 +33,15 @@ template <class F, class K, class Wall, class Out>
 void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const FluidView& inV,
                            const float* inIndex, const Wall& inWallPhi, const Out& inOut, PairList* outPairs) {
   constexpr int W = simd::Traits<F>::kWidth;
+  using P = simd::FloatP;  // the pair list's batch
+  constexpr int WP = simd::Traits<P>::kWidth;
   if (outPairs) outPairs->reset(inV.n, TaskPool::blockCount(inV.n, kPassBlock));
   inPool.parallelFor(inV.n, kPassBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     CellGather<F, 2> gather(inGrid, inV.x, inV.y, inV.z, {inV.m, inIndex});
     PairBlock* pairs = outPairs ? &outPairs->blocks[inBlock] : nullptr;
     // m_j and x_ij of the pairs being listed for particle i, as floats until G_ij is stored
     std::vector<float> listedMass, listedX, listedY, listedZ;
-    const F invStep(outPairs ? 1.0f / outPairs->gStep : 1.0f);
+    const P invStep(outPairs ? 1.0f / outPairs->gStep : 1.0f);
     for (uint32_t i = inBegin; i < inEnd;) {
       const uint32_t groupEnd = gather.gather(i, inEnd);
       const float* m = gather.col(0);
@@ -55,6 +57,9 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
           return s;
         };
         float rhoAtZero = 0.0f;  // listing: the masses at r = 0 (i itself, exact duplicates), times W(0)
+        struct {
+          float rho = 0.0f, gx = 0.0f, gy = 0.0f, gz = 0.0f, sq = 0.0f;
+        } listedSums;  // listing: the kernel's sums over the list
         if (pairs) {
           // Listing: first compact the neighbours (~30 of ~150 packed candidates) into the list with their
           // x_ij, then evaluate the kernel on the list alone: its square root and (cubic spline) division
@@ -87,27 +92,33 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
             simd::compressStore(pgz + at, keep, inDz);
             simd::compressStore(pm + at, keep, mj);
           });
-          // Pad the run to whole batches with (i, x_ij = 0, m = 0): the sums below and the listed passes
-          // then need no tail mask (G = 0 there; the kernel is finite at r = 0).
-          for (; (n - first) % W != 0; ++n) {
+          // Pad the run to whole pair batches (FloatP) with (i, x_ij = 0, m = 0): the sums below and the
+          // listed passes then need no tail mask (G = 0 there; the kernel is finite at r = 0).
+          for (; (n - first) % WP != 0; ++n) {
             pairs->j[n] = static_cast<int32_t>(i);
             pgx[n] = pgy[n] = pgz[n] = pm[n] = 0.0f;
           }
           pairs->size = n;
           outPairs->end[i] = n;
-          // The kernel over the listed pairs; the list keeps G_ij = m_j grad W_ij in fixed point (the sums
-          // here, and so the factor, use the floats).
-          for (uint32_t k = first; k < n; k += W) {
-            const F dx = simd::load<F>(pgx + k), dy = simd::load<F>(pgy + k), dz = simd::load<F>(pgz + k);
-            const F r2 = simd::fma(dz, dz, simd::fma(dy, dy, dx * dx)), r = simd::sqrt(r2);
+          // The kernel over the listed pairs, in pair batches; the list keeps G_ij = m_j grad W_ij in
+          // fixed point (the sums here, and so the factor, use the floats).
+          P rhoP(0.0f), gxP(0.0f), gyP(0.0f), gzP(0.0f), sqP(0.0f);
+          for (uint32_t k = first; k < n; k += WP) {
+            const P dx = simd::load<P>(pgx + k), dy = simd::load<P>(pgy + k), dz = simd::load<P>(pgz + k);
+            const P r2 = simd::fma(dz, dz, simd::fma(dy, dy, dx * dx)), r = simd::sqrt(r2);
             if (outPairs->distances) simd::storeU(pairs->r.data() + k, r);
-            const F s = kernelSums(simd::load<F>(pm + k), r2, r);
-            const F sx = s * dx, sy = s * dy, sz = s * dz;
-            gx += sx, gy += sy, gz += sz;
+            const P mj = simd::load<P>(pm + k);
+            rhoP = simd::fma(mj, inKernel.w(r), rhoP);
+            const P sc = mj * inKernel.gradScale(r);
+            sqP = simd::fma(sc * sc, r2, sqP);
+            const P sx = sc * dx, sy = sc * dy, sz = sc * dz;
+            gxP += sx, gyP += sy, gzP += sz;
             simd::storeFixed16(pairs->gx.data() + k, sx * invStep);
             simd::storeFixed16(pairs->gy.data() + k, sy * invStep);
             simd::storeFixed16(pairs->gz.data() + k, sz * invStep);
           }
+          listedSums = {simd::reduceAdd(rhoP), simd::reduceAdd(gxP), simd::reduceAdd(gyP), simd::reduceAdd(gzP),
+                        simd::reduceAdd(sqP)};
           rhoAtZero = simd::reduceAdd(massAtZero) * inKernel.w0;
         } else {
           gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
@@ -120,11 +131,12 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
         }
         Vec3 wallGrad;
         const float wallRho = inWallPhi(i, wallGrad);
-        const Vec3 g{simd::reduceAdd(gx) + wallGrad.x, simd::reduceAdd(gy) + wallGrad.y, simd::reduceAdd(gz) + wallGrad.z};
-        const float denom = dot(g, g) + simd::reduceAdd(sq);
+        const Vec3 g{simd::reduceAdd(gx) + listedSums.gx + wallGrad.x, simd::reduceAdd(gy) + listedSums.gy + wallGrad.y,
+                     simd::reduceAdd(gz) + listedSums.gz + wallGrad.z};
+        const float denom = dot(g, g) + simd::reduceAdd(sq) + listedSums.sq;
         // A particle with no neighbours cannot be corrected by pressure: factor 0 (SPlisHSPlasH does the same).
         const float alpha = denom > 1e-6f * inV.m[i] * inV.m[i] / (inGrid.radius() * inGrid.radius()) ? 1.0f / denom : 0.0f;
-        inOut(i, simd::reduceAdd(rho) + rhoAtZero + wallRho, alpha, simd::reduceAdd(count));
+        inOut(i, simd::reduceAdd(rho) + listedSums.rho + rhoAtZero + wallRho, alpha, simd::reduceAdd(count));
       }
     }
   });

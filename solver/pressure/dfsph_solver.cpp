@@ -142,11 +142,11 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     });
   }
   auto densityChange = [&](const auto& inOut) {
-    if (listed) dfsphDensityChangeListed<F>(inCtx.pool, m_pairs, rho0, v, m_vxyz.data(), inOut);
+    if (listed) dfsphDensityChangeListed<simd::FloatP>(inCtx.pool, m_pairs, rho0, v, m_vxyz.data(), inOut);
     else dfsphDensityChange<F>(inCtx.pool, inCtx.grid, inKernel, rho0, v, inOut);
   };
   auto pressureVelocity = [&](const float* inP) {
-    if (listed) dfsphPressureVelocityListed<F>(inCtx.pool, m_pairs, rho0, dt, inP, v, m_vxyz.data());
+    if (listed) dfsphPressureVelocityListed<simd::FloatP>(inCtx.pool, m_pairs, rho0, dt, inP, v, m_vxyz.data());
     else dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, dt, inP, v);
   };
   if (warm) {

@@ -4,6 +4,7 @@
 //   FloatX / MaskX  xsimd::batch<float> for the instruction set the build chose (CMake SPH_SIMD);
 //                   absent in an SPH_SIMD=scalar build.
 //   FloatW / MaskW  the build's choice: FloatX when available, else Float1.
+//   FloatP          the pair list's batch: FloatW, or 8 lanes (FloatH) in an AVX-512 build.
 //
 // A pass is a template over F (Float1 or FloatX), so the scalar path is the same code at width 1 and a
 // test can compare both widths in one binary. All intrinsics stay behind xsimd.
@@ -109,6 +110,42 @@ inline void storeFixed16(int16_t* outP, Float1 inV) {
 using FloatX = xsimd::batch<float>;
 using MaskX = FloatX::batch_bool_type;
 
+#if defined(__AVX2__)
+// Eight-lane forms of the operations below, shared by FloatX in an AVX2 build and by FloatH (the pair
+// list's batch) in an AVX-512 build.
+namespace detail8 {
+inline float reduceAdd(__m256 inV) {
+  const __m128 s4 = _mm_add_ps(_mm256_castps256_ps128(inV), _mm256_extractf128_ps(inV, 1));
+  const __m128 s2 = _mm_add_ps(s4, _mm_movehl_ps(s4, s4));
+  return _mm_cvtss_f32(_mm_add_ss(s2, _mm_movehdup_ps(s2)));
+}
+inline __m256 loadLanes(const float* inBase, const int32_t* q) {
+  return _mm256_setr_ps(inBase[q[0]], inBase[q[1]], inBase[q[2]], inBase[q[3]], inBase[q[4]], inBase[q[5]],
+                        inBase[q[6]], inBase[q[7]]);
+}
+inline void loadXyzwLanes(const float* inXyzw, const int32_t* inIndex, __m256& outX, __m256& outY, __m256& outZ,
+                          __m256& outW) {
+  const auto rec = [&](int inK) { return _mm_loadu_ps(inXyzw + 4 * std::size_t(inIndex[inK])); };
+  const auto row = [&](int inK) { return _mm256_insertf128_ps(_mm256_castps128_ps256(rec(inK)), rec(inK + 4), 1); };
+  const __m256 r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
+  const __m256 t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpackhi_ps(r0, r1);
+  const __m256 t2 = _mm256_unpacklo_ps(r2, r3), t3 = _mm256_unpackhi_ps(r2, r3);
+  outX = _mm256_shuffle_ps(t0, t2, 0x44);
+  outY = _mm256_shuffle_ps(t0, t2, 0xEE);
+  outZ = _mm256_shuffle_ps(t1, t3, 0x44);
+  outW = _mm256_shuffle_ps(t1, t3, 0xEE);
+}
+inline __m256 loadFixed16(const int16_t* inP) {
+  return _mm256_cvtepi32_ps(_mm256_cvtepi16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(inP))));
+}
+/// inV already clamped to +-32 767.
+inline void storeFixed16(int16_t* outP, __m256 inV) {
+  const __m256i q = _mm256_cvtps_epi32(inV);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(outP), _mm_packs_epi32(_mm256_castsi256_si128(q), _mm256_extracti128_si256(q, 1)));
+}
+}  // namespace detail8
+#endif
+
 template <>
 struct Traits<FloatX> {
   static constexpr int kWidth = static_cast<int>(FloatX::size);
@@ -127,17 +164,11 @@ inline FloatX select(MaskX inM, FloatX inA, FloatX inB) { return xsimd::select(i
 /// crosses 128-bit lanes with vpermf128: a listed pass's three per-particle sums spent a third of its time
 /// there, measured).
 inline float reduceAdd(FloatX inV) {
-#if defined(__AVX512F__) || defined(__AVX2__)
 #if defined(__AVX512F__)
   const __m512 v = inV;
-  const __m256 s8 = _mm256_add_ps(_mm512_castps512_ps256(v),
-                                  _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1)));
-#else
-  const __m256 s8 = inV;
-#endif
-  const __m128 s4 = _mm_add_ps(_mm256_castps256_ps128(s8), _mm256_extractf128_ps(s8, 1));
-  const __m128 s2 = _mm_add_ps(s4, _mm_movehl_ps(s4, s4));
-  return _mm_cvtss_f32(_mm_add_ss(s2, _mm_movehdup_ps(s2)));
+  return detail8::reduceAdd(_mm256_add_ps(_mm512_castps512_ps256(v), _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1))));
+#elif defined(__AVX2__)
+  return detail8::reduceAdd(inV);
 #else
   return xsimd::hadd(inV);
 #endif
@@ -231,8 +262,7 @@ inline FloatX loadLanes(const float* inBase, const int32_t* inIndex, FloatX) {
                         inBase[q[6]], inBase[q[7]], inBase[q[8]], inBase[q[9]], inBase[q[10]], inBase[q[11]],
                         inBase[q[12]], inBase[q[13]], inBase[q[14]], inBase[q[15]]);
 #elif defined(__AVX2__)
-  return _mm256_setr_ps(inBase[q[0]], inBase[q[1]], inBase[q[2]], inBase[q[3]], inBase[q[4]], inBase[q[5]],
-                        inBase[q[6]], inBase[q[7]]);
+  return detail8::loadLanes(inBase, q);
 #else
   alignas(64) float lanes[Traits<FloatX>::kWidth];
   for (int k = 0; k < Traits<FloatX>::kWidth; ++k) lanes[k] = inBase[q[k]];
@@ -245,8 +275,8 @@ inline FloatX loadLanes(const float* inBase, const int32_t* inIndex, FloatX) {
 /// transpose of each 128-bit part (x0 x1 x2 x3 | x4 ... in lane order).
 inline void loadXyzwLanes(const float* inXyzw, const int32_t* inIndex, FloatX& outX, FloatX& outY, FloatX& outZ,
                           FloatX& outW) {
-  const auto rec = [&](int inK) { return _mm_loadu_ps(inXyzw + 4 * std::size_t(inIndex[inK])); };
 #if defined(__AVX512F__)
+  const auto rec = [&](int inK) { return _mm_loadu_ps(inXyzw + 4 * std::size_t(inIndex[inK])); };
   const auto row = [&](int inK) {
     __m512 r = _mm512_castps128_ps512(rec(inK));
     r = _mm512_insertf32x4(r, rec(inK + 4), 1);
@@ -261,14 +291,9 @@ inline void loadXyzwLanes(const float* inXyzw, const int32_t* inIndex, FloatX& o
   outZ = _mm512_shuffle_ps(t1, t3, 0x44);
   outW = _mm512_shuffle_ps(t1, t3, 0xEE);
 #elif defined(__AVX2__)
-  const auto row = [&](int inK) { return _mm256_insertf128_ps(_mm256_castps128_ps256(rec(inK)), rec(inK + 4), 1); };
-  const __m256 r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
-  const __m256 t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpackhi_ps(r0, r1);
-  const __m256 t2 = _mm256_unpacklo_ps(r2, r3), t3 = _mm256_unpackhi_ps(r2, r3);
-  outX = _mm256_shuffle_ps(t0, t2, 0x44);
-  outY = _mm256_shuffle_ps(t0, t2, 0xEE);
-  outZ = _mm256_shuffle_ps(t1, t3, 0x44);
-  outW = _mm256_shuffle_ps(t1, t3, 0xEE);
+  __m256 x, y, z, w;
+  detail8::loadXyzwLanes(inXyzw, inIndex, x, y, z, w);
+  outX = x, outY = y, outZ = z, outW = w;
 #else
   alignas(64) float x[Traits<FloatX>::kWidth], y[Traits<FloatX>::kWidth], z[Traits<FloatX>::kWidth], w[Traits<FloatX>::kWidth];
   for (int k = 0; k < Traits<FloatX>::kWidth; ++k) {
@@ -284,7 +309,7 @@ inline FloatX loadFixed16(const int16_t* inP, FloatX) {
 #if defined(__AVX512F__)
   return _mm512_cvtepi32_ps(_mm512_cvtepi16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(inP))));
 #elif defined(__AVX2__)
-  return _mm256_cvtepi32_ps(_mm256_cvtepi16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(inP))));
+  return detail8::loadFixed16(inP);
 #else
   alignas(64) float lanes[Traits<FloatX>::kWidth];
   for (int k = 0; k < Traits<FloatX>::kWidth; ++k) lanes[k] = static_cast<float>(inP[k]);
@@ -296,8 +321,7 @@ inline void storeFixed16(int16_t* outP, FloatX inV) {
 #if defined(__AVX512F__)
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(outP), _mm512_cvtepi32_epi16(_mm512_cvtps_epi32(c)));
 #elif defined(__AVX2__)
-  const __m256i q = _mm256_cvtps_epi32(c);
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(outP), _mm_packs_epi32(_mm256_castsi256_si128(q), _mm256_extracti128_si256(q, 1)));
+  detail8::storeFixed16(outP, c);
 #else
   alignas(64) float lanes[Traits<FloatX>::kWidth];
   c.store_aligned(lanes);
@@ -312,13 +336,56 @@ inline void loadXyzLanes(const float* inXyzw, const int32_t* inIndex, FloatX& ou
 }
 
 using FloatW = FloatX;
+
+#if defined(__AVX512F__)
+// FloatH: eight lanes in an AVX-512 build, for the pair list. Each particle's pairs are padded to whole
+// batches, ~half a batch per particle on average: at 16 lanes a 33-pair run takes 48, at 8 lanes 40
+// (PROFILING.md, thirteenth session: the listed passes ran faster in an AVX2 build than at 16 lanes).
+using FloatH = xsimd::batch<float, xsimd::avx2>;
+using MaskH = FloatH::batch_bool_type;
+template <>
+struct Traits<FloatH> {
+  static constexpr int kWidth = static_cast<int>(FloatH::size);
+  using Mask = MaskH;
+  static constexpr const char* kName = "avx2";
+};
+inline FloatH loadU(const float* inP, FloatH) { return FloatH::load_unaligned(inP); }
+inline void storeU(float* outP, FloatH inV) { inV.store_unaligned(outP); }
+inline FloatH select(MaskH inM, FloatH inA, FloatH inB) { return xsimd::select(inM, inA, inB); }
+inline float reduceAdd(FloatH inV) { return detail8::reduceAdd(inV); }
+inline FloatH sqrt(FloatH inV) { return xsimd::sqrt(inV); }
+inline FloatH fma(FloatH inA, FloatH inB, FloatH inC) { return xsimd::fma(inA, inB, inC); }
+inline FloatH max(FloatH inA, FloatH inB) { return xsimd::max(inA, inB); }
+inline FloatH min(FloatH inA, FloatH inB) { return xsimd::min(inA, inB); }
+inline FloatH loadLanes(const float* inBase, const int32_t* inIndex, FloatH) { return detail8::loadLanes(inBase, inIndex); }
+inline void loadXyzwLanes(const float* inXyzw, const int32_t* inIndex, FloatH& outX, FloatH& outY, FloatH& outZ,
+                          FloatH& outW) {
+  __m256 x, y, z, w;
+  detail8::loadXyzwLanes(inXyzw, inIndex, x, y, z, w);
+  outX = x, outY = y, outZ = z, outW = w;
+}
+inline void loadXyzLanes(const float* inXyzw, const int32_t* inIndex, FloatH& outX, FloatH& outY, FloatH& outZ) {
+  FloatH unused;
+  loadXyzwLanes(inXyzw, inIndex, outX, outY, outZ, unused);
+}
+inline FloatH loadFixed16(const int16_t* inP, FloatH) { return detail8::loadFixed16(inP); }
+inline void storeFixed16(int16_t* outP, FloatH inV) {
+  detail8::storeFixed16(outP, xsimd::min(xsimd::max(inV, FloatH(-32767.0f)), FloatH(32767.0f)));
+}
+using FloatP = FloatH;
+#else
+using FloatP = FloatX;
+#endif
 #else
 using FloatW = Float1;
+using FloatP = Float1;
 #endif
 
 using MaskW = Traits<FloatW>::Mask;
 /// Lanes of the build's batch type.
 inline constexpr int kWidthW = Traits<FloatW>::kWidth;
+/// The pair list's batch type and lane count: its runs are padded to whole batches of FloatP.
+inline constexpr int kWidthP = Traits<FloatP>::kWidth;
 
 /// Loads W floats starting at inP (unaligned), as type F.
 template <class F>
