@@ -113,6 +113,8 @@ Result<std::shared_ptr<const MeshSdf>> MeshSdf::build(const IndexedMesh& inMesh,
   sdf->m_nx = int(std::ceil(ext.x / inParams.cellSize)) + 1;
   sdf->m_ny = int(std::ceil(ext.y / inParams.cellSize)) + 1;
   sdf->m_nz = int(std::ceil(ext.z / inParams.cellSize)) + 1;
+  sdf->m_invCell = 1.0f / inParams.cellSize;
+  sdf->m_hi = sdf->m_origin + Vec3{float(sdf->m_nx - 1), float(sdf->m_ny - 1), float(sdf->m_nz - 1)} * inParams.cellSize;
   std::vector<float> dist(std::size_t(sdf->m_nx) * sdf->m_ny * sdf->m_nz, inParams.band);
   const float h = inParams.cellSize;
   // Each triangle writes the exact (unsigned) distance into the nodes of its band box; the nearest wins.
@@ -189,11 +191,12 @@ void MeshSdf::measureBounds() {
 }
 
 inline MeshSdf::Cell MeshSdf::locate(Vec3 inP) const {
-  const float fx = (inP.x - m_origin.x) / m_cell, fy = (inP.y - m_origin.y) / m_cell, fz = (inP.z - m_origin.z) / m_cell;
-  const int i = std::clamp(int(std::floor(fx)), 0, m_nx - 2), j = std::clamp(int(std::floor(fy)), 0, m_ny - 2),
-            k = std::clamp(int(std::floor(fz)), 0, m_nz - 2);
-  return {(std::size_t(k) * m_ny + j) * m_nx + i, std::clamp(fx - float(i), 0.0f, 1.0f),
-          std::clamp(fy - float(j), 0.0f, 1.0f), std::clamp(fz - float(k), 0.0f, 1.0f)};
+  // Inside the grid the coordinates are positive, so truncation is the floor; a point that rounds onto
+  // the last node plane takes the last cell at weight 1.
+  const float fx = (inP.x - m_origin.x) * m_invCell, fy = (inP.y - m_origin.y) * m_invCell, fz = (inP.z - m_origin.z) * m_invCell;
+  const int i = std::min(int(fx), m_nx - 2), j = std::min(int(fy), m_ny - 2), k = std::min(int(fz), m_nz - 2);
+  return {(std::size_t(k) * m_ny + j) * m_nx + i, std::min(fx - float(i), 1.0f), std::min(fy - float(j), 1.0f),
+          std::min(fz - float(k), 1.0f)};
 }
 
 template <class T>

@@ -45,7 +45,7 @@ class MeshSdf {
   float lipschitz() const { return m_lipschitz; }
   float jump() const { return m_jump; }
   Vec3 lo() const { return m_origin; }
-  Vec3 hi() const { return m_origin + Vec3{float(m_nx - 1), float(m_ny - 1), float(m_nz - 1)} * m_cell; }
+  Vec3 hi() const { return m_hi; }
 
  private:
   float node(int inI, int inJ, int inK) const { return m_d[(std::size_t(inK) * m_ny + inJ) * m_nx + inI]; }
@@ -54,13 +54,15 @@ class MeshSdf {
     std::size_t base;
     float u, v, w;
   };
+  /// For a point inside the grid (lo() < p < hi(), which every caller checks first).
   Cell locate(Vec3 inP) const;
   template <class T>
   T blend(const T* inNodes, const Cell& inC) const;
   void measureBounds();
 
   Vec3 m_origin;
-  float m_cell = 1.0f, m_band = 0.0f, m_offset = 0.0f, m_lipschitz = 0.0f, m_jump = 0.0f;
+  Vec3 m_hi;  ///< the last node, m_origin + (n - 1) m_cell per axis
+  float m_cell = 1.0f, m_invCell = 1.0f, m_band = 0.0f, m_offset = 0.0f, m_lipschitz = 0.0f, m_jump = 0.0f;
   int m_nx = 0, m_ny = 0, m_nz = 0;
   std::vector<float> m_d;  ///< distance per node
   std::vector<Vec3> m_n;   ///< the distance's gradient per node, by central differences
