@@ -178,14 +178,14 @@ inline constexpr uint32_t kListBlock = 256;
 static_assert(kPassBlock % kListBlock == 0, "a list sub-block lies in one pair block");
 
 /// Calls inFn(index, gx, gy, gz) for each W-pair batch of particle i's pairs in inBlock: index points at
-/// the batch's W neighbour indices (runs are padded to whole batches).
+/// the batch's W neighbour indices (runs are padded to whole batches), and G_ij is in the list's fixed-
+/// point units (the sums are linear in it, so a pass multiplies its sums by PairList::gStep once).
 template <class F, class Fn>
-inline void forEachPair(const PairBlock& inBlock, float inStep, uint32_t inBegin, uint32_t inEnd, Fn&& inFn) {
+inline void forEachPair(const PairBlock& inBlock, uint32_t inBegin, uint32_t inEnd, Fn&& inFn) {
   constexpr int W = simd::Traits<F>::kWidth;
-  const F step(inStep);
   for (uint32_t k = inBegin; k < inEnd; k += W)
-    inFn(inBlock.j.data() + k, step * simd::loadFixed16(inBlock.gx.data() + k, F{}),
-         step * simd::loadFixed16(inBlock.gy.data() + k, F{}), step * simd::loadFixed16(inBlock.gz.data() + k, F{}));
+    inFn(inBlock.j.data() + k, simd::loadFixed16(inBlock.gx.data() + k, F{}), simd::loadFixed16(inBlock.gy.data() + k, F{}),
+         simd::loadFixed16(inBlock.gz.data() + k, F{}));
 }
 
 /// dfsphDensityChange over the pairs of the last density pass (positions unchanged since); inVxyz holds
@@ -198,12 +198,12 @@ void dfsphDensityChangeListed(const TaskPool& inPool, const PairList& inPairs, f
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       const F vxi(inV.vx[i]), vyi(inV.vy[i]), vzi(inV.vz[i]);
       F sum(0.0f);
-      forEachPair<F>(pairs, inPairs.gStep, inPairs.begin[i], inPairs.end[i], [&](const int32_t* inJ, F inGx, F inGy, F inGz) {
+      forEachPair<F>(pairs, inPairs.begin[i], inPairs.end[i], [&](const int32_t* inJ, F inGx, F inGy, F inGz) {
         F vxj, vyj, vzj;
         simd::loadXyzLanes(inVxyz, inJ, vxj, vyj, vzj);
         sum = simd::fma(vxi - vxj, inGx, simd::fma(vyi - vyj, inGy, simd::fma(vzi - vzj, inGz, sum)));
       });
-      inOut(i, simd::reduceAdd(sum) + wallDensityChange(inV, i, inRho0));
+      inOut(i, inPairs.gStep * simd::reduceAdd(sum) + wallDensityChange(inV, i, inRho0));
     }
   });
 }
@@ -218,17 +218,18 @@ void dfsphPressureVelocityListed(const TaskPool& inPool, const PairList& inPairs
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       const F pi(inP[i]);
       F ax(0.0f), ay(0.0f), az(0.0f);
-      forEachPair<F>(pairs, inPairs.gStep, inPairs.begin[i], inPairs.end[i], [&](const int32_t* inJ, F inGx, F inGy, F inGz) {
+      forEachPair<F>(pairs, inPairs.begin[i], inPairs.end[i], [&](const int32_t* inJ, F inGx, F inGy, F inGz) {
         const F s = pi + simd::loadLanes(inP, inJ, F{});
         ax = simd::fma(s, inGx, ax);
         ay = simd::fma(s, inGy, ay);
         az = simd::fma(s, inGz, az);
       });
       const float wall = 2.0f * inRho0 * inP[i];  // pressure mirroring, as dfsphPressureVelocity
+      const float step = inPairs.gStep;
       float* rec = ioVxyz + 4 * std::size_t(i);
-      rec[0] = ioV.vx[i] -= inDt * (simd::reduceAdd(ax) + wall * ioV.wgx[i]);
-      rec[1] = ioV.vy[i] -= inDt * (simd::reduceAdd(ay) + wall * ioV.wgy[i]);
-      rec[2] = ioV.vz[i] -= inDt * (simd::reduceAdd(az) + wall * ioV.wgz[i]);
+      rec[0] = ioV.vx[i] -= inDt * (step * simd::reduceAdd(ax) + wall * ioV.wgx[i]);
+      rec[1] = ioV.vy[i] -= inDt * (step * simd::reduceAdd(ay) + wall * ioV.wgy[i]);
+      rec[2] = ioV.vz[i] -= inDt * (step * simd::reduceAdd(az) + wall * ioV.wgz[i]);
     }
   });
 }
