@@ -48,12 +48,12 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
       const float* index = gather.col(1);
       for (; i < groupEnd; ++i) {
         F rho(0.0f), gx(0.0f), gy(0.0f), gz(0.0f), sq(0.0f), count(0.0f);
-        // The kernel's share of one batch of pairs: adds m_j W to rho and (m_j g r)^2 to sq, and returns
-        // s = m_j g(r), so that m_j grad W_ij = s x_ij.
-        auto kernelSums = [&](F inMj, F inR2, F r) {
-          rho = simd::fma(inMj, inKernel.w(r), rho);
-          const F s = inMj * inKernel.gradScale(r);
-          sq = simd::fma(s * s, inR2, sq);
+        // The kernel's share of one batch of pairs (of either width): adds m_j W to ioRho and (m_j g r)^2 to
+        // ioSq, and returns s = m_j g(r), so that m_j grad W_ij = s x_ij.
+        auto kernelSums = [&](auto& ioRho, auto& ioSq, auto inMj, auto inR2, auto r) {
+          ioRho = simd::fma(inMj, inKernel.w(r), ioRho);
+          const auto s = inMj * inKernel.gradScale(r);
+          ioSq = simd::fma(s * s, inR2, ioSq);
           return s;
         };
         float rhoAtZero = 0.0f;  // listing: the masses at r = 0 (i itself, exact duplicates), times W(0)
@@ -107,10 +107,7 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
             const P dx = simd::load<P>(pgx + k), dy = simd::load<P>(pgy + k), dz = simd::load<P>(pgz + k);
             const P r2 = simd::fma(dz, dz, simd::fma(dy, dy, dx * dx)), r = simd::sqrt(r2);
             if (outPairs->distances) simd::storeU(pairs->r.data() + k, r);
-            const P mj = simd::load<P>(pm + k);
-            rhoP = simd::fma(mj, inKernel.w(r), rhoP);
-            const P sc = mj * inKernel.gradScale(r);
-            sqP = simd::fma(sc * sc, r2, sqP);
+            const P sc = kernelSums(rhoP, sqP, simd::load<P>(pm + k), r2, r);
             const P sx = sc * dx, sy = sc * dy, sz = sc * dz;
             gxP += sx, gyP += sy, gzP += sz;
             simd::storeFixed16(pairs->gx.data() + k, sx * invStep);
@@ -122,7 +119,7 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
           rhoAtZero = simd::reduceAdd(massAtZero) * inKernel.w0;
         } else {
           gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
-            const F s = kernelSums(simd::select(inMask, simd::load<F>(m + inK), F(0.0f)), inR2, simd::sqrt(inR2));
+            const F s = kernelSums(rho, sq, simd::select(inMask, simd::load<F>(m + inK), F(0.0f)), inR2, simd::sqrt(inR2));
             gx = simd::fma(s, inDx, gx);
             gy = simd::fma(s, inDy, gy);
             gz = simd::fma(s, inDz, gz);

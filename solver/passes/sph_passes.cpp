@@ -198,6 +198,8 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
       ioV.vy[inI] = w.y + ty * keep + vnNew * inN.y;
       ioV.vz[inI] = w.z + tz * keep + vnNew * inN.z;
     };
+    // A margin for the rounding of x + dt v and of the fields' own sampling (a few float ulps of x).
+    auto rounding = [&](Vec3 inX) { return 1e-6f * (std::abs(inX.x) + std::abs(inX.y) + std::abs(inX.z)) + 1e-4f * inRadius; };
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       if (!(std::isfinite(ioV.x[i]) && std::isfinite(ioV.y[i]) && std::isfinite(ioV.z[i]) &&
             std::isfinite(ioV.vx[i]) && std::isfinite(ioV.vy[i]) && std::isfinite(ioV.vz[i]))) {
@@ -205,11 +207,10 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
         continue;
       }
       if (inClearance) {
-        // Clear of every wall after the whole move, with a margin for the rounding of x + dt v and of the
-        // fields' own sampling (a few float ulps of the coordinates).
+        // Clear of every wall after the whole move.
         const float move = inDt * std::sqrt(ioV.vx[i] * ioV.vx[i] + ioV.vy[i] * ioV.vy[i] + ioV.vz[i] * ioV.vz[i]);
-        const float rounding = 1e-6f * (std::abs(ioV.x[i]) + std::abs(ioV.y[i]) + std::abs(ioV.z[i])) + 1e-4f * inRadius;
-        if (inClearance[i] - lipschitz * move * 1.001f - jump - rounding > inRadius) continue;
+        const float margin = rounding({ioV.x[i], ioV.y[i], ioV.z[i]});
+        if (inClearance[i] - lipschitz * move * 1.001f - jump - margin > inRadius) continue;
       }
       bool moved = false;
       // The first loop's mesh distances, for the first sweep while the particle has not moved (the same
@@ -237,8 +238,7 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
         // the normal is then exact, and no bisection is needed. This is most contacts: the wall layer,
         // pressed a few micrometres in by the solve (collide cost, PROFILING.md, thirteenth session).
         const float path = length(now - start);
-        const float rounding = 1e-6f * (std::abs(now.x) + std::abs(now.y) + std::abs(now.z)) + 1e-4f * inRadius;
-        if (d0 > 0.0f && dStart + d0 > p.lipschitz() * path * 1.001f + 2.0f * (p.jump() + rounding)) continue;
+        if (d0 > 0.0f && dStart + d0 > p.lipschitz() * path * 1.001f + 2.0f * (p.jump() + rounding(now))) continue;
         // Bisect until the contact is known to 1e-3 of the contact distance along the path, at most 12
         // halvings (a 2 mm move, 1 m/s at 2 ms: 11).
         const int halvings = std::clamp(static_cast<int>(std::ceil(std::log2(path / (1e-3f * inRadius) + 1.0f))), 1, 12);

@@ -73,8 +73,9 @@ void DfsphSolver::computeDensityAndFactor(const DfsphContext& inCtx, ParticleSto
   PairList* pairs = lists ? &m_pairs : nullptr;
   if (lists) {
     // The fixed-point step of G_ij: the largest |m_j grad W| in 32 767 steps.
-    if (m_gradRadius != inCtx.grid.radius()) {
+    if (m_gradRadius != inCtx.grid.radius() || m_gradKernel != inCtx.kernel) {
       m_gradRadius = inCtx.grid.radius();
+      m_gradKernel = inCtx.kernel;
       m_maxGrad = inCtx.kernel == KernelType::CubicSpline ? largestKernelGradient(CubicSpline(m_gradRadius))
                                                           : largestKernelGradient(WendlandC2(m_gradRadius));
     }

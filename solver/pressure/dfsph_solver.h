@@ -84,7 +84,8 @@ class DfsphSolver {
   bool m_recordsCurrent = false;             // m_vxyz holds the velocities the last solve left
   bool m_fluidDrhoCurrent = false;           // m_fluidDrho is this step's, from its divergence solve
   PairList m_pairs;                          // the density pass's pairs, for both solves of the step
-  float m_gradRadius = 0.0f, m_maxGrad = 0.0f;  // the largest |grad W| for this support radius
+  float m_gradRadius = 0.0f, m_maxGrad = 0.0f;  // the largest |grad W| for this kernel and support radius
+  KernelType m_gradKernel = KernelType::CubicSpline;
 };
 
 }  // namespace sph
