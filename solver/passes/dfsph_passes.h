@@ -144,11 +144,15 @@ inline float wallDensityChange(const FluidView& inV, uint32_t inI, float inRho0)
   return inRho0 * (inV.vx[inI] * inV.wgx[inI] + inV.vy[inI] * inV.wgy[inI] + inV.vz[inI] * inV.wgz[inI]);
 }
 
-/// D rho_i / Dt for every particle (B&K 2017 eq. 9), against static walls. inOut(i, drho).
+/// D rho_i / Dt for every particle (B&K 2017 eq. 9), against static walls. inOut(begin, end, drho) once
+/// per block, drho[k] for particle begin + k: the caller's per-particle work then runs as one tight loop
+/// over the block, not between the particles' neighbour sums (as a per-particle callback it took a third
+/// of the listed pass, with a data-dependent branch per particle; PROFILING.md, fourteenth session).
 template <class F, class K, class Out>
 void dfsphDensityChange(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, float inRho0,
                         const FluidView& inV, const Out& inOut) {
   inPool.parallelFor(inV.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    alignas(64) float drho[kPassBlock];
     CellGather<F, 4> gather(inGrid, inV.x, inV.y, inV.z, {inV.m, inV.vx, inV.vy, inV.vz});
     for (uint32_t i = inBegin; i < inEnd;) {
       const uint32_t groupEnd = gather.gather(i, inEnd);
@@ -162,9 +166,10 @@ void dfsphDensityChange(const TaskPool& inPool, const CellGrid& inGrid, const K&
                                            (vzi - simd::load<F>(gather.col(3) + inK)) * inDz));
           sum = simd::fma(s, dv, sum);
         });
-        inOut(i, simd::reduceAdd(sum) + wallDensityChange(inV, i, inRho0));
+        drho[i - inBegin] = simd::reduceAdd(sum) + wallDensityChange(inV, i, inRho0);
       }
     }
+    inOut(inBegin, inEnd, static_cast<const float*>(drho));
   });
 }
 
@@ -186,11 +191,13 @@ inline void forEachPair(const PairBlock& inBlock, uint32_t inBegin, uint32_t inE
 }
 
 /// dfsphDensityChange over the pairs of the last density pass (positions unchanged since); inVxyz holds
-/// each particle's velocity as a 16-byte record (x, y, z, unused), the same as vx, vy, vz.
+/// each particle's velocity as a 16-byte record (x, y, z, unused), the same as vx, vy, vz. inOut as there,
+/// per list sub-block.
 template <class F, class Out>
 void dfsphDensityChangeListed(const TaskPool& inPool, const PairList& inPairs, float inRho0, const FluidView& inV,
                               const float* inVxyz, const Out& inOut) {
   inPool.parallelFor(inV.n, kListBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    alignas(64) float drho[kListBlock];
     const PairBlock& pairs = inPairs.blocks[inBegin / kPassBlock];
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       const F vxi(inV.vx[i]), vyi(inV.vy[i]), vzi(inV.vz[i]);
@@ -200,8 +207,9 @@ void dfsphDensityChangeListed(const TaskPool& inPool, const PairList& inPairs, f
         simd::loadXyzLanes(inVxyz, inJ, vxj, vyj, vzj);
         sum = simd::fma(vxi - vxj, inGx, simd::fma(vyi - vyj, inGy, simd::fma(vzi - vzj, inGz, sum)));
       });
-      inOut(i, inPairs.gStep * simd::reduceAdd(sum) + wallDensityChange(inV, i, inRho0));
+      drho[i - inBegin] = inPairs.gStep * simd::reduceAdd(sum) + wallDensityChange(inV, i, inRho0);
     }
+    inOut(inBegin, inEnd, static_cast<const float*>(drho));
   });
 }
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "passes/dfsph_passes.h"
@@ -156,6 +157,9 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
       pressure[inI] = sourceOf(inI, inDrho) > 0.0f ? 0.5f * last : 0.0f;
       delta[inI] = pressure[inI];
     };
+    const auto warmStartBlock = [&](uint32_t inBegin, uint32_t inEnd, const float* inDrho) {
+      for (uint32_t i = inBegin; i < inEnd; ++i) warmStart(i, inDrho[i - inBegin]);
+    };
     if (!inDivergence && m_fluidDrhoCurrent) {
       // Which particles v* compresses, without a pass: the fluid's share of D rho / Dt as the divergence
       // solve left it plus the wall's under v*. Between the two, v changed by dt a; gravity, uniform,
@@ -164,7 +168,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
         for (uint32_t i = inBegin; i < inEnd; ++i) warmStart(i, fluidDrho[i] + wallDensityChange(v, i, rho0));
       });
     } else {
-      densityChange(warmStart);
+      densityChange(warmStartBlock);
     }
     pressureVelocity(delta);
   }
@@ -182,12 +186,28 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   for (;;) {
     std::fill(blockError.begin(), blockError.end(), BlockSum{});
     // Each particle's increment is its remaining compression over its factor (B&K 2017 eq. 11);
-    // an expanded particle adds nothing (the clamp rho* >= rho0 that keeps a free surface free).
-    auto source = [&](uint32_t inI, float inDrho) {
-      if (inDivergence) fluidDrho[inI] = inDrho - wallDensityChange(v, inI, rho0);
-      const float sPos = std::max(sourceOf(inI, inDrho), 0.0f);
-      delta[inI] = sPos * alpha[inI] * invDt2;
-      blockError[inI / kListBlock].value += sPos;
+    // an expanded particle adds nothing (the clamp rho* >= rho0 that keeps a free surface free). One
+    // block at a time, each solve's loop compiled apart and free of branches (sourceOf's, spelt out).
+    auto source = [&](uint32_t inBegin, uint32_t inEnd, const float* inDrho) {
+      double sum = 0.0;
+      auto run = [&](auto inDiv) {
+        for (uint32_t i = inBegin; i < inEnd; ++i) {
+          const float drho = inDrho[i - inBegin];
+          float s;
+          if constexpr (decltype(inDiv)::value) {
+            fluidDrho[i] = drho - wallDensityChange(v, i, rho0);
+            s = count[i] >= minNeighbours ? dt * drho : 0.0f;
+          } else {
+            s = v.rho[i] - rho0 + dt * drho;
+          }
+          const float sPos = std::max(s, 0.0f);
+          delta[i] = sPos * alpha[i] * invDt2;
+          sum += sPos;
+        }
+      };
+      if (inDivergence) run(std::true_type{});
+      else run(std::false_type{});
+      blockError[inBegin / kListBlock].value += sum;
     };
     densityChange(source);
     double sum = 0;
