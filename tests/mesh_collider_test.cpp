@@ -328,6 +328,45 @@ TEST(MeshSdf, FallsNoFasterThanItsBoundFromOutside) {
   }
 }
 
+TEST(MeshSdf, NearSampleIsExactWithinReachAndABoundBeyond) {
+  // The wall term reads a mesh through distanceNear(p, h): the same sample as distance() where it is below
+  // h, and beyond it possibly the least node of the point's 2 x 2 x 2 cells, which must never exceed the
+  // sample (collide takes it as the clearance). Random points over the committed cup's field, as the pour
+  // builds it.
+  const float s = 0.0025f, h = 2.0f * s;
+  std::vector<ColliderDesc> colliders(1);
+  colliders[0].type = ColliderType::Mesh;
+  colliders[0].file = SPH_SCENES_DIR "/meshes/teacup.stl";
+  colliders[0].thickness = 0.0025f;
+  auto prims = buildPrimitives(colliders, s, h);
+  ASSERT_TRUE(prims.ok()) << prims.message();
+  const MeshSdf& f = *prims.value()[0].mesh;
+  const Vec3 lo = f.lo(), size = f.hi() - f.lo();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-0.02f, 1.02f);
+  int near = 0, bounded = 0, beyond = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const Vec3 p{lo.x + u(rng) * size.x, lo.y + u(rng) * size.y, lo.z + u(rng) * size.z};
+    Vec3 n, nNear;
+    const float d = f.distance(p, n), dNear = f.distanceNear(p, h, nNear);
+    if (d < h) {
+      ++near;
+      ASSERT_EQ(dNear, d) << "at (" << p.x << ", " << p.y << ", " << p.z << ")";
+      ASSERT_EQ(nNear.x, n.x);
+      ASSERT_EQ(nNear.y, n.y);
+      ASSERT_EQ(nNear.z, n.z);
+    } else {
+      ++beyond;
+      ASSERT_GE(dNear, h) << "a point beyond h must read as beyond it";
+      ASSERT_LE(dNear, d) << "the bound may not exceed the sample, at (" << p.x << ", " << p.y << ", " << p.z << ")";
+      bounded += dNear < d ? 1 : 0;
+    }
+  }
+  EXPECT_GT(near, 10000);
+  // Most points beyond h take the block's bound (they would otherwise all be sampled).
+  EXPECT_GT(bounded, beyond / 2);
+}
+
 TEST(MeshCollider, CollideSkipsOnlyParticlesItWouldLeaveAlone) {
   // The pour's solids (table, teacup, teapot). Particles anywhere around the cup, at up to 2 m/s, take a
   // 2 ms step; collide with the clearances the density pass would have written must leave every

@@ -85,7 +85,7 @@ float Primitive::distanceOnly(float inX, float inY, float inZ) const {
   return mesh->distanceOnly({dot(d, rx), dot(d, ry), dot(d, rz)});
 }
 
-int Primitive::walls(float inX, float inY, float inZ, float* outD, Vec3* outN) const {
+int Primitive::walls(float inX, float inY, float inZ, float inNear, float* outD, Vec3* outN) const {
   if (kind == Kind::OpenBox && inX > a.x && inX < b.x && inY > a.y && inY < b.y && inZ > a.z && inZ < b.z) {
     outD[0] = inX - a.x, outN[0] = {1, 0, 0};
     outD[1] = b.x - inX, outN[1] = {-1, 0, 0};
@@ -93,6 +93,13 @@ int Primitive::walls(float inX, float inY, float inZ, float* outD, Vec3* outN) c
     outD[3] = b.y - inY, outN[3] = {0, -1, 0};
     outD[4] = inZ - a.z, outN[4] = {0, 0, 1};
     return 5;
+  }
+  if (kind == Kind::Mesh) {
+    const Vec3 d{inX - a.x, inY - a.y, inZ - a.z};
+    Vec3 n;
+    outD[0] = mesh->distanceNear({dot(d, rx), dot(d, ry), dot(d, rz)}, inNear, n);
+    outN[0] = rx * n.x + ry * n.y + rz * n.z;
+    return 1;
   }
   outD[0] = distance(inX, inY, inZ, outN[0]);
   return 1;

@@ -54,7 +54,8 @@ struct Primitive {
   float distanceOnly(float inX, float inY, float inZ) const;
   /// The walls near a point as separate planar pieces, for the density term's corner rule: inside the
   /// open box's cavity its five inner faces, otherwise the single distance(). Returns the count (<= 5).
-  int walls(float inX, float inY, float inZ, float* outD, Vec3* outN) const;
+  /// A distance of inNear or more may be a lower bound instead (MeshSdf::distanceNear), normal (0, 0, 1).
+  int walls(float inX, float inY, float inZ, float inNear, float* outD, Vec3* outN) const;
   /// How far the signed distance can fall along a move of length l from outside the solid, while it
   /// stays positive: at most lipschitz() l + jump() (1 and 0 for the analytic solids, the sampled
   /// field's own bound for a mesh).

@@ -161,6 +161,7 @@ Result<std::shared_ptr<const MeshSdf>> MeshSdf::build(const IndexedMesh& inMesh,
   }
   sdf->m_d = std::move(dist);
   sdf->measureBounds();
+  sdf->buildBlocks();
   return std::shared_ptr<const MeshSdf>(std::move(sdf));
 }
 
@@ -190,13 +191,35 @@ void MeshSdf::measureBounds() {
   m_jump = border;
 }
 
+void MeshSdf::buildBlocks() {
+  // Cells 0 .. n - 2 per axis, so blocks 0 .. (n - 2) / 2; a block's nodes are 2b .. 2b + 2 (clamped).
+  m_bnx = (m_nx - 2) / 2 + 1;
+  m_bny = (m_ny - 2) / 2 + 1;
+  const int bnz = (m_nz - 2) / 2 + 1;
+  m_blockMin.assign(std::size_t(m_bnx) * m_bny * bnz, 1e30f);
+  for (int k = 0; k < m_nz; ++k)
+    for (int j = 0; j < m_ny; ++j)
+      for (int i = 0; i < m_nx; ++i) {
+        // A node belongs to the blocks whose node range holds it: b = i / 2, and b = i / 2 - 1 for even i.
+        const float d = node(i, j, k);
+        for (int bk = std::max(0, (k - 1) / 2); bk <= std::min(bnz - 1, k / 2); ++bk)
+          for (int bj = std::max(0, (j - 1) / 2); bj <= std::min(m_bny - 1, j / 2); ++bj)
+            for (int bi = std::max(0, (i - 1) / 2); bi <= std::min(m_bnx - 1, i / 2); ++bi) {
+              float& m = m_blockMin[(std::size_t(bk) * m_bny + bj) * m_bnx + bi];
+              m = std::min(m, d);
+            }
+      }
+  // Less a hair for the blend's rounding (a few ulps of the nodes), so that no sample falls below it.
+  for (float& m : m_blockMin) m -= 1e-5f * m_band;
+}
+
 inline MeshSdf::Cell MeshSdf::locate(Vec3 inP) const {
   // Inside the grid the coordinates are positive, so truncation is the floor; a point that rounds onto
   // the last node plane takes the last cell at weight 1.
   const float fx = (inP.x - m_origin.x) * m_invCell, fy = (inP.y - m_origin.y) * m_invCell, fz = (inP.z - m_origin.z) * m_invCell;
   const int i = std::min(int(fx), m_nx - 2), j = std::min(int(fy), m_ny - 2), k = std::min(int(fz), m_nz - 2);
   return {(std::size_t(k) * m_ny + j) * m_nx + i, std::min(fx - float(i), 1.0f), std::min(fy - float(j), 1.0f),
-          std::min(fz - float(k), 1.0f)};
+          std::min(fz - float(k), 1.0f), i, j, k};
 }
 
 template <class T>
@@ -217,6 +240,10 @@ float MeshSdf::distanceOnly(Vec3 inP) const {
   return blend(m_d.data(), locate(inP));
 }
 
+inline std::size_t MeshSdf::blockOf(const Cell& inC) const {
+  return (std::size_t(inC.k >> 1) * std::size_t(m_bny) + std::size_t(inC.j >> 1)) * std::size_t(m_bnx) + std::size_t(inC.i >> 1);
+}
+
 float MeshSdf::distance(Vec3 inP, Vec3& outN) const {
   const Vec3 l = lo(), u = hi();
   // Outside the grid: at least the band away (NaN coordinates land here too and read as "no wall").
@@ -224,7 +251,26 @@ float MeshSdf::distance(Vec3 inP, Vec3& outN) const {
     outN = {0, 0, 1};
     return m_band;
   }
+  return sample(locate(inP), outN);
+}
+
+float MeshSdf::distanceNear(Vec3 inP, float inNear, Vec3& outN) const {
+  const Vec3 l = lo(), u = hi();
+  if (!(inP.x > l.x && inP.y > l.y && inP.z > l.z && inP.x < u.x && inP.y < u.y && inP.z < u.z)) {
+    outN = {0, 0, 1};
+    return m_band;
+  }
   const Cell c = locate(inP);
+  const float lower = m_blockMin[blockOf(c)];
+  if (lower >= inNear) {
+    outN = {0, 0, 1};
+    return lower;
+  }
+  return sample(c, outN);
+}
+
+inline float MeshSdf::sample(const Cell& inC, Vec3& outN) const {
+  const Cell& c = inC;
   const float d = blend(m_d.data(), c);
   // Beyond the support radius (2/3 of the band) no caller uses the normal: the wall term ignores d >= h
   // and contacts need d < s / 2. Most particles are there, so the normal is not interpolated.

@@ -34,6 +34,12 @@ class MeshSdf {
   /// Distance (negative inside the solid) and unit normal (grad of the field) at a local point. Farther
   /// than 2/3 of the band (the support radius, as World builds it) the normal is not computed: (0, 0, 1).
   float distance(Vec3 inP, Vec3& outN) const;
+  /// As distance() where the distance is below inNear; elsewhere it may return a lower bound >= inNear
+  /// instead (with the normal (0, 0, 1)): the least node of the point's block of 2 x 2 x 2 cells, one load
+  /// from a table a sixty-fourth the field's size. For the wall term, which ignores walls beyond the
+  /// support radius: most fluid particles lie there, and their sample missed the caches (PROFILING.md,
+  /// fourteenth session).
+  float distanceNear(Vec3 inP, float inNear, Vec3& outN) const;
   /// The distance alone (one trilinear sample).
   float distanceOnly(Vec3 inP) const;
   float band() const { return m_band; }
@@ -53,12 +59,17 @@ class MeshSdf {
   struct Cell {
     std::size_t base;
     float u, v, w;
+    int i, j, k;
   };
   /// For a point inside the grid (lo() < p < hi(), which every caller checks first).
   Cell locate(Vec3 inP) const;
   template <class T>
   T blend(const T* inNodes, const Cell& inC) const;
   void measureBounds();
+  void buildBlocks();
+  /// distance() for a point inside the grid, from its cell.
+  float sample(const Cell& inC, Vec3& outN) const;
+  std::size_t blockOf(const Cell& inC) const;
 
   Vec3 m_origin;
   Vec3 m_hi;  ///< the last node, m_origin + (n - 1) m_cell per axis
@@ -66,6 +77,10 @@ class MeshSdf {
   int m_nx = 0, m_ny = 0, m_nz = 0;
   std::vector<float> m_d;  ///< distance per node
   std::vector<Vec3> m_n;   ///< the distance's gradient per node, by central differences
+  /// Per block of 2 x 2 x 2 cells (block (i, j, k) holds cells 2i..2i+1, ...): the least of its 27 nodes,
+  /// so no point in it samples below (a trilinear value is a blend of its cell's nodes).
+  std::vector<float> m_blockMin;
+  int m_bnx = 0, m_bny = 0;
 };
 
 }  // namespace sph

@@ -42,6 +42,15 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
     // m_j and x_ij of the pairs being listed for particle i, as floats until G_ij is stored
     std::vector<float> listedMass, listedX, listedY, listedZ;
     const P invStep(outPairs ? 1.0f / outPairs->gStep : 1.0f);
+    // The walls' terms first, in a loop of their own: its samples are independent, so their cache misses
+    // overlap, where between two particles' neighbour sums each waited alone (PROFILING.md, fourteenth
+    // session).
+    struct WallShare {
+      float rho;
+      Vec3 grad;
+    };
+    std::array<WallShare, kPassBlock> walls;
+    for (uint32_t i = inBegin; i < inEnd; ++i) walls[i - inBegin].rho = inWallPhi(i, walls[i - inBegin].grad);
     for (uint32_t i = inBegin; i < inEnd;) {
       const uint32_t groupEnd = gather.gather(i, inEnd);
       const float* m = gather.col(0);
@@ -126,8 +135,8 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
             count += simd::select(inMask, F(1.0f), F(0.0f));
           });
         }
-        Vec3 wallGrad;
-        const float wallRho = inWallPhi(i, wallGrad);
+        const Vec3 wallGrad = walls[i - inBegin].grad;
+        const float wallRho = walls[i - inBegin].rho;
         const Vec3 g{simd::reduceAdd(gx) + listedSums.gx + wallGrad.x, simd::reduceAdd(gy) + listedSums.gy + wallGrad.y,
                      simd::reduceAdd(gz) + listedSums.gz + wallGrad.z};
         const float denom = dot(g, g) + simd::reduceAdd(sq) + listedSums.sq;

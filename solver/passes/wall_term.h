@@ -12,7 +12,8 @@ namespace sph {
 /// perpendicular walls through the particle (3/4, 7/8), where a plain sum would count the corner region
 /// twice and over-press fluid along edges, which then climbs them.
 /// outClearance: the distance to the nearest solid (to the nearest of the open box's inner faces inside
-/// it), 1e30 without solids; collide uses it to skip particles that cannot have reached a wall.
+/// it), 1e30 without solids; collide uses it to skip particles that cannot have reached a wall. Beyond h
+/// it may be a lower bound (a mesh's block bound, Primitive::walls), which is all collide needs.
 inline float wallTerm(const WallSet& inWalls, float inX, float inY, float inZ, Vec3& outGrad, float& outClearance) {
   outGrad = {0, 0, 0};
   outClearance = 1e30f;
@@ -25,7 +26,7 @@ inline float wallTerm(const WallSet& inWalls, float inX, float inY, float inZ, V
   for (const Primitive& p : *inWalls.prims) {
     float d[5];
     Vec3 n[5];
-    const int count = p.walls(inX, inY, inZ, d, n);
+    const int count = p.walls(inX, inY, inZ, inWalls.h, d, n);
     for (int k = 0; k < count; ++k) {
       outClearance = std::min(outClearance, d[k]);
       if (d[k] >= inWalls.h || near == kMaxNear) continue;
