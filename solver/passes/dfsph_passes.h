@@ -68,7 +68,7 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
         float rhoAtZero = 0.0f;  // listing: the masses at r = 0 (i itself, exact duplicates), times W(0)
         struct {
           float rho = 0.0f, gx = 0.0f, gy = 0.0f, gz = 0.0f, sq = 0.0f;
-        } listedSums;  // listing: the kernel's sums over the list
+        } sums;  // the kernel's sums, reduced from whichever accumulators the branch used
         if (pairs) {
           // Listing: first compact the neighbours (~30 of ~150 packed candidates) into the list with their
           // x_ij, then evaluate the kernel on the list alone: its square root and (cubic spline) division
@@ -123,8 +123,8 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
             simd::storeFixed16(pairs->gy.data() + k, sy * invStep);
             simd::storeFixed16(pairs->gz.data() + k, sz * invStep);
           }
-          listedSums = {simd::reduceAdd(rhoP), simd::reduceAdd(gxP), simd::reduceAdd(gyP), simd::reduceAdd(gzP),
-                        simd::reduceAdd(sqP)};
+          sums = {simd::reduceAdd(rhoP), simd::reduceAdd(gxP), simd::reduceAdd(gyP), simd::reduceAdd(gzP),
+                  simd::reduceAdd(sqP)};
           rhoAtZero = simd::reduceAdd(massAtZero) * inKernel.w0;
         } else {
           gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
@@ -134,15 +134,15 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
             gz = simd::fma(s, inDz, gz);
             count += simd::select(inMask, F(1.0f), F(0.0f));
           });
+          sums = {simd::reduceAdd(rho), simd::reduceAdd(gx), simd::reduceAdd(gy), simd::reduceAdd(gz), simd::reduceAdd(sq)};
         }
         const Vec3 wallGrad = walls[i - inBegin].grad;
         const float wallRho = walls[i - inBegin].rho;
-        const Vec3 g{simd::reduceAdd(gx) + listedSums.gx + wallGrad.x, simd::reduceAdd(gy) + listedSums.gy + wallGrad.y,
-                     simd::reduceAdd(gz) + listedSums.gz + wallGrad.z};
-        const float denom = dot(g, g) + simd::reduceAdd(sq) + listedSums.sq;
+        const Vec3 g{sums.gx + wallGrad.x, sums.gy + wallGrad.y, sums.gz + wallGrad.z};
+        const float denom = dot(g, g) + sums.sq;
         // A particle with no neighbours cannot be corrected by pressure: factor 0 (SPlisHSPlasH does the same).
         const float alpha = denom > 1e-6f * inV.m[i] * inV.m[i] / (inGrid.radius() * inGrid.radius()) ? 1.0f / denom : 0.0f;
-        inOut(i, simd::reduceAdd(rho) + listedSums.rho + rhoAtZero + wallRho, alpha, simd::reduceAdd(count));
+        inOut(i, sums.rho + rhoAtZero + wallRho, alpha, simd::reduceAdd(count));
       }
     }
   });

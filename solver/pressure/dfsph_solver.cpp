@@ -147,15 +147,23 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     if (listed) dfsphDensityChangeListed<simd::FloatP>(inCtx.pool, m_pairs, rho0, v, m_vxyz.data(), inOut);
     else dfsphDensityChange<F>(inCtx.pool, inCtx.grid, inKernel, rho0, v, inOut);
   };
-  auto pressureVelocity = [&](const float* inP) {
-    if (listed) dfsphPressureVelocityListed<simd::FloatP>(inCtx.pool, m_pairs, rho0, dt, inP, v, m_vxyz.data());
-    else dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, dt, inP, v);
+  auto pressureVelocity = [&](const float* inP, float inDt) {
+    if (listed) dfsphPressureVelocityListed<simd::FloatP>(inCtx.pool, m_pairs, rho0, inDt, inP, v, m_vxyz.data());
+    else dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, inDt, inP, v);
   };
+  // A divergence solve of one iteration leaves its velocity pass to this one's warm start: the pass is
+  // linear in P and independent of v, so the two increments go in one pass, v -= dt_v [P_v terms] +
+  // dt [P terms], with P_v dt_v / dt added to this solve's first increment (B&K's order otherwise: only
+  // the force effects and the CFL step, between the two solves, see v without the divergence increment).
+  const float pendingDt = inDivergence ? 0.0f : m_pendingDt;
+  const float pendingScale = pendingDt / dt;
+  m_pendingDt = 0.0f;
+  if (!warm && pendingDt > 0.0f) pressureVelocity(delta, pendingDt);
   if (warm) {
     const auto warmStart = [&](uint32_t inI, float inDrho) {
       const float last = stored[inI] * warmScale;
       pressure[inI] = sourceOf(inI, inDrho) > 0.0f ? 0.5f * last : 0.0f;
-      delta[inI] = pressure[inI];
+      delta[inI] = pendingScale > 0.0f ? pressure[inI] + pendingScale * delta[inI] : pressure[inI];
     };
     const auto warmStartBlock = [&](uint32_t inBegin, uint32_t inEnd, const float* inDrho) {
       for (uint32_t i = inBegin; i < inEnd; ++i) warmStart(i, inDrho[i - inBegin]);
@@ -170,7 +178,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     } else {
       densityChange(warmStartBlock);
     }
-    pressureVelocity(delta);
+    pressureVelocity(delta, dt);
   }
 
   const int minIterations = inDivergence ? 1 : 2;
@@ -215,7 +223,11 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     report.error = n > 0 ? static_cast<float>(sum / (double(n) * rho0)) : 0.0f;
     if ((report.iterations >= minIterations && report.error <= tolerance) || report.iterations >= maxIterations)
       break;
-    pressureVelocity(delta);
+    // The divergence solve's last iteration at a cap of one leaves its velocity pass to the density
+    // solve (see pendingScale above), which then always follows in the step.
+    const bool defer = inDivergence && maxIterations == 1 && m_desc.warmStart;
+    if (defer) m_pendingDt = dt;
+    else pressureVelocity(delta, dt);
     // A loop of its own: adding it inside the velocity pass (one barrier less) made the density solve
     // 8 % slower on BM_Pour, back to back (sixth session).
     inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {

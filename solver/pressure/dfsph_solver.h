@@ -3,7 +3,9 @@
 //
 //   densityAndFactor   rho_i, alpha_i and the neighbour count after the sort
 //   solveDivergence    Jacobi iterations on D rho / Dt = 0 until the mean dt D rho / Dt / rho0 <= eta_v
-//                      (B&K 2017 sec. 4.2); only particles with a full neighbourhood take part
+//                      (B&K 2017 sec. 4.2); only particles with a full neighbourhood take part. At a
+//                      cap of one iteration with a warm-started density solve, its velocity pass is
+//                      left to the density solve's warm-start pass (one pass for both; see solve())
 //   solveDensity       Jacobi iterations on rho* = rho + dt D rho / Dt = rho0 until the mean compression
 //                      (rho* - rho0) / rho0 <= eta (B&K 2017 sec. 4.1), at least two iterations
 //
@@ -83,6 +85,8 @@ class DfsphSolver {
   std::vector<float> m_vxyz;                 // (vx, vy, vz, V) records, for the listed passes
   bool m_recordsCurrent = false;             // m_vxyz holds the velocities the last solve left
   bool m_fluidDrhoCurrent = false;           // m_fluidDrho is this step's, from its divergence solve
+  float m_pendingDt = 0.0f;                  // > 0: the divergence solve's increment, still in m_delta, waits
+                                             // for the density solve's warm-start velocity pass (solved for this dt)
   PairList m_pairs;                          // the density pass's pairs, for both solves of the step
   float m_gradRadius = 0.0f, m_maxGrad = 0.0f;  // the largest |grad W| for this kernel and support radius
   KernelType m_gradKernel = KernelType::CubicSpline;
