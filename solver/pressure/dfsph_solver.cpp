@@ -197,7 +197,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     // an expanded particle adds nothing (the clamp rho* >= rho0 that keeps a free surface free). One
     // block at a time, each solve's loop compiled apart and free of branches (sourceOf's, spelt out).
     auto source = [&](uint32_t inBegin, uint32_t inEnd, const float* inDrho) {
-      double sum = 0.0;
+      alignas(64) float positive[kListBlock];
       auto run = [&](auto inDiv) {
         for (uint32_t i = inBegin; i < inEnd; ++i) {
           const float drho = inDrho[i - inBegin];
@@ -210,12 +210,19 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
           }
           const float sPos = std::max(s, 0.0f);
           delta[i] = sPos * alpha[i] * invDt2;
-          sum += sPos;
+          positive[i - inBegin] = sPos;
         }
       };
       if (inDivergence) run(std::true_type{});
       else run(std::false_type{});
-      blockError[inBegin / kListBlock].value += sum;
+      // The error in four chains (one chain of double additions took a tenth of the pass; the order is
+      // fixed by the block, so the sum is the same on any thread count).
+      double sum[4] = {0.0, 0.0, 0.0, 0.0};
+      const uint32_t count4 = (inEnd - inBegin) / 4 * 4;
+      for (uint32_t k = 0; k < count4; k += 4)
+        for (int c = 0; c < 4; ++c) sum[c] += positive[k + c];
+      for (uint32_t k = count4; k < inEnd - inBegin; ++k) sum[0] += positive[k];
+      blockError[inBegin / kListBlock].value += (sum[0] + sum[1]) + (sum[2] + sum[3]);
     };
     densityChange(source);
     double sum = 0;
