@@ -41,7 +41,7 @@ class Xsph final : public Effect {
           oy[inI] = v.vy[inI] + c * inSy;
           oz[inI] = v.vz[inI] + c * inSz;
         });
-    inCtx.pool.parallelFor(v.n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    inCtx.pool.parallelFor(v.n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
       for (uint32_t i = inBegin; i < inEnd; ++i) {
         v.vx[i] = ox[i];
         v.vy[i] = oy[i];

@@ -11,7 +11,7 @@
 namespace sph {
 namespace {
 
-constexpr uint32_t kBlock = 16384;
+constexpr uint32_t kBlock = 2048;  // as kStreamBlock: a held 10 000-particle loop splits over both threads
 constexpr double kCellMargin = 1e-5;
 
 }  // namespace

@@ -88,7 +88,8 @@ void ParticleStore::permute(const TaskPool& inPool, std::span<const uint32_t> in
   const uint32_t* perm = inPerm.data();
   // One pass over the permutation per block, gathering every column: perm is read once, and because the
   // previous step left particles sorted, perm is close to the identity and the gathers stay in cache.
-  inPool.parallelFor(m_size, 16384, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+  // Blocks of 2 048 (as the passes' kStreamBlock): within a held step a 10 000-particle sort splits over both threads.
+  inPool.parallelFor(m_size, 2048, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     for (Column* c : moved) {
       const uint32_t* src = c->data.data();
       uint32_t* dst = c->spare.data();

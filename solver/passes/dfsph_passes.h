@@ -223,10 +223,11 @@ void dfsphDensityChangeListed(const TaskPool& inPool, const PairList& inPairs, f
 }
 
 /// dfsphPressureVelocity over the pairs of the last density pass (positions unchanged since); also writes
-/// the new velocities into ioVxyz (dfsphDensityChangeListed's records).
+/// the new velocities into ioVxyz (dfsphDensityChangeListed's records). ioSum (or null): inP is added to
+/// it, each block's share after the block (the solver's running pressure; inP is not ioSum).
 template <class F>
 void dfsphPressureVelocityListed(const TaskPool& inPool, const PairList& inPairs, float inRho0, float inDt,
-                                 const float* inP, const FluidView& ioV, float* ioVxyz) {
+                                 const float* inP, const FluidView& ioV, float* ioVxyz, float* ioSum) {
   inPool.parallelFor(ioV.n, kListBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     const PairBlock& pairs = inPairs.blocks[inBegin / kPassBlock];
     for (uint32_t i = inBegin; i < inEnd; ++i) {
@@ -245,13 +246,15 @@ void dfsphPressureVelocityListed(const TaskPool& inPool, const PairList& inPairs
       rec[1] = ioV.vy[i] -= inDt * (step * simd::reduceAdd(ay) + wall * ioV.wgy[i]);
       rec[2] = ioV.vz[i] -= inDt * (step * simd::reduceAdd(az) + wall * ioV.wgz[i]);
     }
+    if (ioSum)
+      for (uint32_t i = inBegin; i < inEnd; ++i) ioSum[i] += inP[i];
   });
 }
 
 /// v_i -= inDt [ sum_j m_j (P_i + P_j) grad W_ij + 2 rho0 P_i grad Phi_i ] (B&K 2017 eqs. 12, 14).
 template <class F, class K>
 void dfsphPressureVelocity(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, float inRho0, float inDt,
-                           const float* inP, const FluidView& ioV) {
+                           const float* inP, const FluidView& ioV, float* ioSum) {
   // Reads x, m and P of the neighbours and writes only v_i, so v is updated in place.
   inPool.parallelFor(ioV.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     CellGather<F, 2> gather(inGrid, ioV.x, ioV.y, ioV.z, {ioV.m, inP});
@@ -278,6 +281,8 @@ void dfsphPressureVelocity(const TaskPool& inPool, const CellGrid& inGrid, const
         ioV.vz[i] -= inDt * (simd::reduceAdd(az) + wall * ioV.wgz[i]);
       }
     }
+    if (ioSum)
+      for (uint32_t i = inBegin; i < inEnd; ++i) ioSum[i] += inP[i];
   });
 }
 

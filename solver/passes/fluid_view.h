@@ -52,4 +52,11 @@ inline FluidView makeFluidView(ParticleStore& ioStore, ColumnId inPOverRho2, Col
 /// alternating), while the 10k-1M step benchmarks stayed within their noise.
 inline constexpr uint32_t kPassBlock = 256;
 
+/// Particles per block in the streaming loops (a few loads and stores per particle: integration, the
+/// sort's gather, the solver's per-particle updates). Within a held step (TaskPool::Hold) a 10 000-particle
+/// loop then splits over both threads; in 8 192-blocks it ran on the caller alone while the other thread
+/// spun, a fifth of that thread's time in the pour (PROFILING.md, fourteenth session). Element-wise, so
+/// results do not depend on it.
+inline constexpr uint32_t kStreamBlock = 2048;
+
 }  // namespace sph

@@ -41,7 +41,7 @@ void computeDensity(const TaskPool& inPool, const CellGrid& inGrid, const K& inK
 
 void computePressureTait(const TaskPool& inPool, const FluidView& ioV, float inRho0, float inB, int inGamma) {
   const float invRho0 = 1.0f / inRho0;
-  inPool.parallelFor(ioV.n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+  inPool.parallelFor(ioV.n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       // Clamp rho >= rho0: free-surface particles lack neighbours and would otherwise get negative
       // pressure and clump (tensile instability); B&T 2007 sec. 3.
@@ -121,7 +121,7 @@ void computePressureAcc(const TaskPool& inPool, const CellGrid& inGrid, const K&
 }
 
 Motion measureMotion(const TaskPool& inPool, const FluidView& inV) {
-  constexpr uint32_t kBlock = 8192;
+  constexpr uint32_t kBlock = kStreamBlock;
   std::vector<Motion> blocks(TaskPool::blockCount(inV.n, kBlock));
   inPool.parallelFor(inV.n, kBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     Motion m;
@@ -144,7 +144,7 @@ Motion measureMotion(const TaskPool& inPool, const FluidView& inV) {
 }
 
 void setAcceleration(const TaskPool& inPool, const FluidView& ioV, Vec3 inG) {
-  inPool.parallelFor(ioV.n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+  inPool.parallelFor(ioV.n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     std::fill(ioV.ax + inBegin, ioV.ax + inEnd, inG.x);
     std::fill(ioV.ay + inBegin, ioV.ay + inEnd, inG.y);
     std::fill(ioV.az + inBegin, ioV.az + inEnd, inG.z);
@@ -152,7 +152,7 @@ void setAcceleration(const TaskPool& inPool, const FluidView& ioV, Vec3 inG) {
 }
 
 void integrateVelocity(const TaskPool& inPool, const FluidView& ioV, float inDt) {
-  inPool.parallelFor(ioV.n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+  inPool.parallelFor(ioV.n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       ioV.vx[i] += inDt * ioV.ax[i];
       ioV.vy[i] += inDt * ioV.ay[i];
@@ -162,7 +162,7 @@ void integrateVelocity(const TaskPool& inPool, const FluidView& ioV, float inDt)
 }
 
 void integratePosition(const TaskPool& inPool, const FluidView& ioV, float inDt) {
-  inPool.parallelFor(ioV.n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+  inPool.parallelFor(ioV.n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       ioV.x[i] += inDt * ioV.vx[i];
       ioV.y[i] += inDt * ioV.vy[i];

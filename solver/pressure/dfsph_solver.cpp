@@ -138,7 +138,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   if (listed) {
     m_vxyz.resize(4 * std::size_t(n));
     float* rec = m_vxyz.data();
-    inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    inCtx.pool.parallelFor(n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
       for (uint32_t i = inBegin; i < inEnd; ++i)
         rec[4 * i] = v.vx[i], rec[4 * i + 1] = v.vy[i], rec[4 * i + 2] = v.vz[i], rec[4 * i + 3] = v.vol[i];
     });
@@ -147,9 +147,9 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     if (listed) dfsphDensityChangeListed<simd::FloatP>(inCtx.pool, m_pairs, rho0, v, m_vxyz.data(), inOut);
     else dfsphDensityChange<F>(inCtx.pool, inCtx.grid, inKernel, rho0, v, inOut);
   };
-  auto pressureVelocity = [&](const float* inP, float inDt) {
-    if (listed) dfsphPressureVelocityListed<simd::FloatP>(inCtx.pool, m_pairs, rho0, inDt, inP, v, m_vxyz.data());
-    else dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, inDt, inP, v);
+  auto pressureVelocity = [&](const float* inP, float inDt, float* ioSum = nullptr) {
+    if (listed) dfsphPressureVelocityListed<simd::FloatP>(inCtx.pool, m_pairs, rho0, inDt, inP, v, m_vxyz.data(), ioSum);
+    else dfsphPressureVelocity<F>(inCtx.pool, inCtx.grid, inKernel, rho0, inDt, inP, v, ioSum);
   };
   // A divergence solve of one iteration leaves its velocity pass to this one's warm start: the pass is
   // linear in P and independent of v, so the two increments go in one pass, v -= dt_v [P_v terms] +
@@ -172,7 +172,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
       // Which particles v* compresses, without a pass: the fluid's share of D rho / Dt as the divergence
       // solve left it plus the wall's under v*. Between the two, v changed by dt a; gravity, uniform,
       // adds nothing to the fluid's share (v_i - v_j), so only the force effects' part is left out.
-      inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+      inCtx.pool.parallelFor(n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
         for (uint32_t i = inBegin; i < inEnd; ++i) warmStart(i, fluidDrho[i] + wallDensityChange(v, i, rho0));
       });
     } else {
@@ -233,13 +233,17 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     // The divergence solve's last iteration at a cap of one leaves its velocity pass to the density
     // solve (see pendingScale above), which then always follows in the step.
     const bool defer = inDivergence && maxIterations == 1 && m_desc.warmStart;
-    if (defer) m_pendingDt = dt;
-    else pressureVelocity(delta, dt);
-    // A loop of its own: adding it inside the velocity pass (one barrier less) made the density solve
-    // 8 % slower on BM_Pour, back to back (sixth session).
-    inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-      for (uint32_t i = inBegin; i < inEnd; ++i) pressure[i] += delta[i];
-    });
+    // P += the increment, inside the velocity pass (per block, after its particles). As a loop of its own
+    // it ran on one thread while the other waited; in the sixth session, with per-particle adds inside
+    // the pass, it had measured 8 % slower (PROFILING.md, fourteenth session).
+    if (defer) {
+      m_pendingDt = dt;
+      inCtx.pool.parallelFor(n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+        for (uint32_t i = inBegin; i < inEnd; ++i) pressure[i] += delta[i];
+      });
+    } else {
+      pressureVelocity(delta, dt, pressure.data());
+    }
     ++report.iterations;
     // At the divergence solve's own cap no iteration can follow, so the pass that would measure this
     // one's result is skipped: the report keeps the error before it (and raises no flag). At a cap of one
@@ -255,7 +259,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   m_recordsCurrent = listed;
   m_fluidDrhoCurrent = inDivergence;
   // Keep P for the next step's warm start; the density solve also reports the pressure p = P rho^2.
-  inCtx.pool.parallelFor(n, 8192, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+  inCtx.pool.parallelFor(n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       stored[i] = pressure[i];
       if (!inDivergence) {
