@@ -34,7 +34,8 @@ DfsphSolver::DfsphSolver(ParticleStore& ioStore, const SolverDesc& inDesc, float
   m_delta = ioStore.addColumn("dfsph_delta", ColumnKind::Float, Persistence::Scratch);
   m_fluidDrho = ioStore.addColumn("dfsph_fluid_drho", ColumnKind::Float, Persistence::Scratch);
   m_kappa = ioStore.addColumn("dfsph_kappa", ColumnKind::Float, Persistence::Persistent);
-  m_kappaV = ioStore.addColumn("dfsph_kappa_v", ColumnKind::Float, Persistence::Persistent);
+  // The divergence solve's P is kept (and moved by every sort) only for its own warm start.
+  if (inDesc.divergenceWarmStart) m_kappaV = ioStore.addColumn("dfsph_kappa_v", ColumnKind::Float, Persistence::Persistent);
 }
 
 void DfsphSolver::computeDensityAndFactor(const DfsphContext& inCtx, ParticleStore& ioStore) {
@@ -100,7 +101,9 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   const float* count = ioStore.floats(m_neighbours);
   float* delta = ioStore.floats(m_delta);
   float* fluidDrho = ioStore.floats(m_fluidDrho);
-  float* stored = ioStore.floats(inDivergence ? m_kappaV : m_kappa);
+  // A divergence solve without its warm start needs no P at all: only its increments move v.
+  const bool keepP = !inDivergence || m_desc.divergenceWarmStart;
+  float* stored = keepP ? ioStore.floats(inDivergence ? m_kappaV : m_kappa) : nullptr;
   const float rho0 = inCtx.walls.rho0;
   const float dt = inDt, invDt = 1.0f / inDt, invDt2 = invDt * invDt;
   const float minNeighbours = m_minNeighbours;
@@ -129,7 +132,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   const float warmScale = inDivergence ? ratio : ratio * ratio;
   lastDt = dt;
   std::vector<float>& pressure = m_pressure;
-  pressure.assign(n, 0.0f);
+  if (keepP) pressure.assign(n, 0.0f);
   // The two sums of an iteration: over the pair list when the density pass built one for these
   // positions, else by walking the cells (the reference path, and the one for huge counts).
   const bool listed = m_pairs.count == n && n > 0;
@@ -238,11 +241,13 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
     // the pass, it had measured 8 % slower (PROFILING.md, fourteenth session).
     if (defer) {
       m_pendingDt = dt;
-      inCtx.pool.parallelFor(n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-        for (uint32_t i = inBegin; i < inEnd; ++i) pressure[i] += delta[i];
-      });
+      if (keepP) {
+        inCtx.pool.parallelFor(n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+          for (uint32_t i = inBegin; i < inEnd; ++i) pressure[i] += delta[i];
+        });
+      }
     } else {
-      pressureVelocity(delta, dt, pressure.data());
+      pressureVelocity(delta, dt, keepP ? pressure.data() : nullptr);
     }
     ++report.iterations;
     // At the divergence solve's own cap no iteration can follow, so the pass that would measure this
@@ -259,6 +264,7 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   m_recordsCurrent = listed;
   m_fluidDrhoCurrent = inDivergence;
   // Keep P for the next step's warm start; the density solve also reports the pressure p = P rho^2.
+  if (!keepP) return report;
   inCtx.pool.parallelFor(n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       stored[i] = pressure[i];
