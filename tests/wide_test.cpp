@@ -66,12 +66,13 @@ void expectLaneLoadsReadEachLanesOwnIndex() {
     xyzw[4 * i] = float(i), xyzw[4 * i + 1] = 1000.0f + float(i), xyzw[4 * i + 2] = -float(i) - 0.5f;
     xyzw[4 * i + 3] = 1e30f + float(i);  // the fourth field only where asked for
   }
-  std::vector<int32_t> index(W);
+  // The loads take offsets 4 j (the pair list's form), not indices.
+  std::vector<int32_t> index(W), offset(W);
   for (int trial = 0; trial < 50; ++trial) {
-    for (int k = 0; k < W; ++k) index[k] = (trial * 31 + k * 17 + k * k * 5) % n;
-    const F p = simd::loadLanes(value.data(), index.data(), F{});
+    for (int k = 0; k < W; ++k) index[k] = (trial * 31 + k * 17 + k * k * 5) % n, offset[k] = 4 * index[k];
+    const F p = simd::loadLanes(value.data(), offset.data(), F{});
     F x, y, z, w;
-    simd::loadXyzLanes(xyzw.data(), index.data(), x, y, z);
+    simd::loadXyzLanes(xyzw.data(), offset.data(), x, y, z);
     for (int k = 0; k < W; ++k) {
       const int j = index[k];
       ASSERT_EQ(laneOf(p, k), value[j]) << "lane " << k;
@@ -79,7 +80,7 @@ void expectLaneLoadsReadEachLanesOwnIndex() {
       ASSERT_EQ(laneOf(y, k), xyzw[4 * j + 1]) << "lane " << k;
       ASSERT_EQ(laneOf(z, k), xyzw[4 * j + 2]) << "lane " << k;
     }
-    simd::loadXyzwLanes(xyzw.data(), index.data(), x, y, z, w);
+    simd::loadXyzwLanes(xyzw.data(), offset.data(), x, y, z, w);
     for (int k = 0; k < W; ++k) ASSERT_EQ(laneOf(w, k), xyzw[4 * index[k] + 3]) << "lane " << k;
   }
 }

@@ -2,13 +2,14 @@
 // times over positions that do not move (DFSPH's Jacobi iterations: Bender & Koschier 2017 sec. 4 solve
 // with x fixed, so W_ij and grad W_ij are the same in every iteration; SPlisHSPlasH keeps neighbour lists
 // for the same reason). A pass that builds it (the density pass, which visits every pair anyway) writes,
-// per pair, the neighbour's index and G_ij = m_j grad W_ij, its components in 16-bit fixed point with
+// per pair, the neighbour's offset (4 j: the byte offset of its float, the float offset of its 16-byte
+// record) and G_ij = m_j grad W_ij, its components in 16-bit fixed point with
 // the list's step gStep (10 bytes in all; the largest |G| is 32 767 steps, so a component is within
 // 1.5e-5 of the largest |G| of its float value, and G_ji = -G_ij holds exactly); an iteration then reads
 // contiguous pairs and gathers only the neighbour's changing value (velocity or pressure) instead of
 // re-packing and re-testing all candidates of the 27 cells. Each particle's run is padded to a whole
 // number of batches with pairs (i, i, G = 0), which add nothing, so a pass reads whole batches with no
-// tail mask and every index it loads is a particle's.
+// tail mask and every offset it loads is a particle's.
 //
 // Storage is per pass block (the same fixed blocks every pass uses), so blocks build in parallel without
 // a count-then-fill pass, and each particle records where its pairs sit in its block.
@@ -24,7 +25,7 @@ namespace sph {
 /// The pairs of the particles of one pass block; a cache line of its own, since its size is written per
 /// particle while the neighbouring block fills on the other thread.
 struct alignas(64) PairBlock {
-  std::vector<int32_t> j;           ///< neighbour index
+  std::vector<int32_t> j;           ///< neighbour offset 4 j (simd::loadLanes: no shift per lane)
   std::vector<int16_t> gx, gy, gz;  ///< m_j grad W_ij in steps of PairList::gStep
   std::vector<float> r;           ///< |x_ij|, only when the list is built with distances (else empty)
   uint32_t size = 0;              ///< pairs written

@@ -28,7 +28,8 @@ namespace sph {
 /// Density, DFSPH factor and neighbour count (including the particle itself) of every particle. The wall
 /// share of density and its gradient must already be in rho's wall part: inWallPhi(i, grad) returns
 /// rho0 * Phi_i and writes rho0 * grad Phi_i. inOut(i, rho, alpha, neighbours). With outPairs, also
-/// lists every pair (i, j != i) with m_j grad W_ij; inIndex[i] = float(i).
+/// lists every pair (i, j != i) with m_j grad W_ij; inIndex[i] = float(4 i), the offset the list stores
+/// (PairBlock::j).
 template <class F, class K, class Wall, class Out>
 void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const FluidView& inV,
                            const float* inIndex, const Wall& inWallPhi, const Out& inOut, PairList* outPairs) {
@@ -104,7 +105,7 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
           // Pad the run to whole pair batches (FloatP) with (i, x_ij = 0, m = 0): the sums below and the
           // listed passes then need no tail mask (G = 0 there; the kernel is finite at r = 0).
           for (; (n - first) % WP != 0; ++n) {
-            pairs->j[n] = static_cast<int32_t>(i);
+            pairs->j[n] = static_cast<int32_t>(4 * i);
             pgx[n] = pgy[n] = pgz[n] = pm[n] = 0.0f;
           }
           pairs->size = n;
@@ -188,8 +189,8 @@ void dfsphDensityChange(const TaskPool& inPool, const CellGrid& inGrid, const K&
 inline constexpr uint32_t kListBlock = 256;
 static_assert(kPassBlock % kListBlock == 0, "a list sub-block lies in one pair block");
 
-/// Calls inFn(index, gx, gy, gz) for each W-pair batch of particle i's pairs in inBlock: index points at
-/// the batch's W neighbour indices (runs are padded to whole batches), and G_ij is in the list's fixed-
+/// Calls inFn(offset, gx, gy, gz) for each W-pair batch of particle i's pairs in inBlock: offset points at
+/// the batch's W neighbour offsets 4 j (runs are padded to whole batches), and G_ij is in the list's fixed-
 /// point units (the sums are linear in it, so a pass multiplies its sums by PairList::gStep once).
 template <class F, class Fn>
 inline void forEachPair(const PairBlock& inBlock, uint32_t inBegin, uint32_t inEnd, Fn&& inFn) {

@@ -63,14 +63,15 @@ void DfsphSolver::computeDensityAndFactor(const DfsphContext& inCtx, ParticleSto
   };
   m_recordsCurrent = false;
   m_fluidDrhoCurrent = false;
-  // Pair lists for the iterations, unless disabled or past the float-encoded index's exact range.
-  const bool lists = m_desc.pairLists && v.n < (1u << 24);
+  // Pair lists for the iterations, unless disabled or past the float-encoded offset's exact range (the
+  // list stores 4 j, exact in a float below 2^24).
+  const bool lists = m_desc.pairLists && v.n < (1u << 22);
   m_pairs.count = 0;
   // Padded like the store's columns: the cell walk loads whole batches past the last particle.
   if (m_index.size() < std::size_t(v.n) + simd::kWidthW) {
     const std::size_t from = m_index.size();
     m_index.resize(std::size_t(v.n) + v.n / 2 + simd::kWidthW);
-    for (std::size_t i = from; i < m_index.size(); ++i) m_index[i] = static_cast<float>(i);
+    for (std::size_t i = from; i < m_index.size(); ++i) m_index[i] = static_cast<float>(4 * i);
   }
   PairList* pairs = lists ? &m_pairs : nullptr;
   if (lists) {

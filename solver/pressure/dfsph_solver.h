@@ -81,7 +81,7 @@ class DfsphSolver {
   ColumnId m_kappa, m_kappaV;                // persistent: last P of the density and divergence solves
   float m_lastDensityDt = 0.0f, m_lastDivergenceDt = 0.0f;  // the steps they were solved for
   std::vector<float> m_pressure;             // this solve's P, reused across steps
-  std::vector<float> m_index;                // float(i), the pair list's index column
+  std::vector<float> m_index;                // float(4 i), the pair list's offset column (PairBlock::j)
   std::vector<float> m_vxyz;                 // (vx, vy, vz, V) records, for the listed passes
   bool m_recordsCurrent = false;             // m_vxyz holds the velocities the last solve left
   bool m_fluidDrhoCurrent = false;           // m_fluidDrho is this step's, from its divergence solve

@@ -84,17 +84,26 @@ inline int compressStoreIndex(int32_t* outP, Mask1 inM, Float1 inIndex) {
   *outP = static_cast<int32_t>(inIndex.v);
   return inM.v ? 1 : 0;
 }
-/// inBase[inIndex[k]] for the W indices at inIndex (lane k from inIndex[k]).
-inline Float1 loadLanes(const float* inBase, const int32_t* inIndex, Float1) { return {inBase[inIndex[0]]}; }
-/// The x, y, z of the W points inXyzw[4 inIndex[k] + 0, 1, 2] (16-byte records x, y, z, unused).
-inline void loadXyzLanes(const float* inXyzw, const int32_t* inIndex, Float1& outX, Float1& outY, Float1& outZ) {
-  const float* p = inXyzw + 4 * std::size_t(inIndex[0]);
+// The lane loads take offsets, not indices: inOffset[k] = 4 j for element j, which is at once the byte
+// offset of float j and the float offset of 16-byte record j. Either address is then base + offset at
+// scale 1 or 4, with no shift per lane (the pair list stores 4 j; PROFILING.md, fourteenth session).
+namespace detail {
+inline const float* atByte(const float* inBase, int32_t inOffset) {
+  return reinterpret_cast<const float*>(reinterpret_cast<const char*>(inBase) + std::size_t(uint32_t(inOffset)));
+}
+inline const float* atRecord(const float* inXyzw, int32_t inOffset) { return inXyzw + std::size_t(uint32_t(inOffset)); }
+}  // namespace detail
+/// inBase[j] for the W offsets 4 j at inOffset (lane k from inOffset[k]).
+inline Float1 loadLanes(const float* inBase, const int32_t* inOffset, Float1) { return {*detail::atByte(inBase, inOffset[0])}; }
+/// The x, y, z of the W 16-byte records (x, y, z, unused) j at inOffset[k] = 4 j.
+inline void loadXyzLanes(const float* inXyzw, const int32_t* inOffset, Float1& outX, Float1& outY, Float1& outZ) {
+  const float* p = detail::atRecord(inXyzw, inOffset[0]);
   outX = p[0], outY = p[1], outZ = p[2];
 }
-/// All four fields of the W records inXyzw[4 inIndex[k] + 0..3].
-inline void loadXyzwLanes(const float* inXyzw, const int32_t* inIndex, Float1& outX, Float1& outY, Float1& outZ,
+/// All four fields of the W records j at inOffset[k] = 4 j.
+inline void loadXyzwLanes(const float* inXyzw, const int32_t* inOffset, Float1& outX, Float1& outY, Float1& outZ,
                           Float1& outW) {
-  const float* p = inXyzw + 4 * std::size_t(inIndex[0]);
+  const float* p = detail::atRecord(inXyzw, inOffset[0]);
   outX = p[0], outY = p[1], outZ = p[2], outW = p[3];
 }
 
@@ -120,12 +129,12 @@ inline float reduceAdd(__m256 inV) {
   return _mm_cvtss_f32(_mm_add_ss(s2, _mm_movehdup_ps(s2)));
 }
 inline __m256 loadLanes(const float* inBase, const int32_t* q) {
-  return _mm256_setr_ps(inBase[q[0]], inBase[q[1]], inBase[q[2]], inBase[q[3]], inBase[q[4]], inBase[q[5]],
-                        inBase[q[6]], inBase[q[7]]);
+  const auto at = [&](int inK) { return *detail::atByte(inBase, q[inK]); };
+  return _mm256_setr_ps(at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7));
 }
-inline void loadXyzwLanes(const float* inXyzw, const int32_t* inIndex, __m256& outX, __m256& outY, __m256& outZ,
+inline void loadXyzwLanes(const float* inXyzw, const int32_t* inOffset, __m256& outX, __m256& outY, __m256& outZ,
                           __m256& outW) {
-  const auto rec = [&](int inK) { return _mm_loadu_ps(inXyzw + 4 * std::size_t(inIndex[inK])); };
+  const auto rec = [&](int inK) { return _mm_loadu_ps(detail::atRecord(inXyzw, inOffset[inK])); };
   const auto row = [&](int inK) { return _mm256_insertf128_ps(_mm256_castps128_ps256(rec(inK)), rec(inK + 4), 1); };
   const __m256 r0 = row(0), r1 = row(1), r2 = row(2), r3 = row(3);
   const __m256 t0 = _mm256_unpacklo_ps(r0, r1), t1 = _mm256_unpackhi_ps(r0, r1);
@@ -254,29 +263,29 @@ inline int compressStoreIndex(int32_t* outP, MaskX inM, FloatX inIndex) {
 // particle by vgatherdps, 16 ns by scalar loads; of three values 58 ns by three gathers, 21 ns by one
 // 16-byte load per neighbour and a transpose), so both load lane by lane from int32 indices.
 
-/// inBase[inIndex[k]] for the W indices at inIndex (lane k from inIndex[k]).
-inline FloatX loadLanes(const float* inBase, const int32_t* inIndex, FloatX) {
-  const int32_t* q = inIndex;
+/// inBase[j] for the W offsets 4 j at inOffset (lane k from inOffset[k]).
+inline FloatX loadLanes(const float* inBase, const int32_t* inOffset, FloatX) {
+  const int32_t* q = inOffset;
 #if defined(__AVX512F__)
-  return _mm512_setr_ps(inBase[q[0]], inBase[q[1]], inBase[q[2]], inBase[q[3]], inBase[q[4]], inBase[q[5]],
-                        inBase[q[6]], inBase[q[7]], inBase[q[8]], inBase[q[9]], inBase[q[10]], inBase[q[11]],
-                        inBase[q[12]], inBase[q[13]], inBase[q[14]], inBase[q[15]]);
+  const auto at = [&](int inK) { return *detail::atByte(inBase, q[inK]); };
+  return _mm512_setr_ps(at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7), at(8), at(9), at(10), at(11), at(12),
+                        at(13), at(14), at(15));
 #elif defined(__AVX2__)
   return detail8::loadLanes(inBase, q);
 #else
   alignas(64) float lanes[Traits<FloatX>::kWidth];
-  for (int k = 0; k < Traits<FloatX>::kWidth; ++k) lanes[k] = inBase[q[k]];
+  for (int k = 0; k < Traits<FloatX>::kWidth; ++k) lanes[k] = *detail::atByte(inBase, q[k]);
   return FloatX::load_aligned(lanes);
 #endif
 }
 
-/// The four fields of the W 16-byte records inXyzw[4 inIndex[k] + 0..3]: one
+/// The four fields of the W 16-byte records j at inOffset[k] = 4 j: one
 /// 16-byte load per lane, records k, k+4, k+8, k+12 in the 128-bit parts of register k, then the 4 x 4
 /// transpose of each 128-bit part (x0 x1 x2 x3 | x4 ... in lane order).
-inline void loadXyzwLanes(const float* inXyzw, const int32_t* inIndex, FloatX& outX, FloatX& outY, FloatX& outZ,
+inline void loadXyzwLanes(const float* inXyzw, const int32_t* inOffset, FloatX& outX, FloatX& outY, FloatX& outZ,
                           FloatX& outW) {
 #if defined(__AVX512F__)
-  const auto rec = [&](int inK) { return _mm_loadu_ps(inXyzw + 4 * std::size_t(inIndex[inK])); };
+  const auto rec = [&](int inK) { return _mm_loadu_ps(detail::atRecord(inXyzw, inOffset[inK])); };
   const auto row = [&](int inK) {
     __m512 r = _mm512_castps128_ps512(rec(inK));
     r = _mm512_insertf32x4(r, rec(inK + 4), 1);
@@ -292,12 +301,12 @@ inline void loadXyzwLanes(const float* inXyzw, const int32_t* inIndex, FloatX& o
   outW = _mm512_shuffle_ps(t1, t3, 0xEE);
 #elif defined(__AVX2__)
   __m256 x, y, z, w;
-  detail8::loadXyzwLanes(inXyzw, inIndex, x, y, z, w);
+  detail8::loadXyzwLanes(inXyzw, inOffset, x, y, z, w);
   outX = x, outY = y, outZ = z, outW = w;
 #else
   alignas(64) float x[Traits<FloatX>::kWidth], y[Traits<FloatX>::kWidth], z[Traits<FloatX>::kWidth], w[Traits<FloatX>::kWidth];
   for (int k = 0; k < Traits<FloatX>::kWidth; ++k) {
-    const float* p = inXyzw + 4 * std::size_t(inIndex[k]);
+    const float* p = detail::atRecord(inXyzw, inOffset[k]);
     x[k] = p[0], y[k] = p[1], z[k] = p[2], w[k] = p[3];
   }
   outX = FloatX::load_aligned(x), outY = FloatX::load_aligned(y), outZ = FloatX::load_aligned(z);
@@ -330,9 +339,9 @@ inline void storeFixed16(int16_t* outP, FloatX inV) {
 }
 
 /// The x, y, z of the W records (the fourth field unused: the compiler drops its shuffle).
-inline void loadXyzLanes(const float* inXyzw, const int32_t* inIndex, FloatX& outX, FloatX& outY, FloatX& outZ) {
+inline void loadXyzLanes(const float* inXyzw, const int32_t* inOffset, FloatX& outX, FloatX& outY, FloatX& outZ) {
   FloatX unused;
-  loadXyzwLanes(inXyzw, inIndex, outX, outY, outZ, unused);
+  loadXyzwLanes(inXyzw, inOffset, outX, outY, outZ, unused);
 }
 
 using FloatW = FloatX;
@@ -357,16 +366,16 @@ inline FloatH sqrt(FloatH inV) { return xsimd::sqrt(inV); }
 inline FloatH fma(FloatH inA, FloatH inB, FloatH inC) { return xsimd::fma(inA, inB, inC); }
 inline FloatH max(FloatH inA, FloatH inB) { return xsimd::max(inA, inB); }
 inline FloatH min(FloatH inA, FloatH inB) { return xsimd::min(inA, inB); }
-inline FloatH loadLanes(const float* inBase, const int32_t* inIndex, FloatH) { return detail8::loadLanes(inBase, inIndex); }
-inline void loadXyzwLanes(const float* inXyzw, const int32_t* inIndex, FloatH& outX, FloatH& outY, FloatH& outZ,
+inline FloatH loadLanes(const float* inBase, const int32_t* inOffset, FloatH) { return detail8::loadLanes(inBase, inOffset); }
+inline void loadXyzwLanes(const float* inXyzw, const int32_t* inOffset, FloatH& outX, FloatH& outY, FloatH& outZ,
                           FloatH& outW) {
   __m256 x, y, z, w;
-  detail8::loadXyzwLanes(inXyzw, inIndex, x, y, z, w);
+  detail8::loadXyzwLanes(inXyzw, inOffset, x, y, z, w);
   outX = x, outY = y, outZ = z, outW = w;
 }
-inline void loadXyzLanes(const float* inXyzw, const int32_t* inIndex, FloatH& outX, FloatH& outY, FloatH& outZ) {
+inline void loadXyzLanes(const float* inXyzw, const int32_t* inOffset, FloatH& outX, FloatH& outY, FloatH& outZ) {
   FloatH unused;
-  loadXyzwLanes(inXyzw, inIndex, outX, outY, outZ, unused);
+  loadXyzwLanes(inXyzw, inOffset, outX, outY, outZ, unused);
 }
 inline FloatH loadFixed16(const int16_t* inP, FloatH) { return detail8::loadFixed16(inP); }
 inline void storeFixed16(int16_t* outP, FloatH inV) {
