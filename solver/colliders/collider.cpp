@@ -44,10 +44,9 @@ float Primitive::distance(float inX, float inY, float inZ, Vec3& outN) const {
       outN = b;
       return (inX - a.x) * b.x + (inY - a.y) * b.y + (inZ - a.z) * b.z;
     case Kind::Mesh: {
-      const Vec3 d{inX - a.x, inY - a.y, inZ - a.z};
       Vec3 n;
-      const float dist = mesh->distance({dot(d, rx), dot(d, ry), dot(d, rz)}, n);
-      outN = rx * n.x + ry * n.y + rz * n.z;
+      const float dist = mesh->distance(toLocal(inX, inY, inZ), n);
+      outN = toWorld(n);
       return dist;
     }
     case Kind::Ball: {
@@ -81,8 +80,7 @@ float Primitive::distanceOnly(float inX, float inY, float inZ) const {
     Vec3 n;
     return distance(inX, inY, inZ, n);
   }
-  const Vec3 d{inX - a.x, inY - a.y, inZ - a.z};
-  return mesh->distanceOnly({dot(d, rx), dot(d, ry), dot(d, rz)});
+  return mesh->distanceOnly(toLocal(inX, inY, inZ));
 }
 
 int Primitive::walls(float inX, float inY, float inZ, float inNear, float* outD, Vec3* outN) const {
@@ -95,10 +93,9 @@ int Primitive::walls(float inX, float inY, float inZ, float inNear, float* outD,
     return 5;
   }
   if (kind == Kind::Mesh) {
-    const Vec3 d{inX - a.x, inY - a.y, inZ - a.z};
     Vec3 n;
-    outD[0] = mesh->distanceNear({dot(d, rx), dot(d, ry), dot(d, rz)}, inNear, n);
-    outN[0] = rx * n.x + ry * n.y + rz * n.z;
+    outD[0] = mesh->distanceNear(toLocal(inX, inY, inZ), inNear, n);
+    outN[0] = toWorld(n);
     return 1;
   }
   outD[0] = distance(inX, inY, inZ, outN[0]);

@@ -61,6 +61,12 @@ struct Primitive {
   /// field's own bound for a mesh).
   float lipschitz() const { return kind == Kind::Mesh ? mesh->lipschitz() : 1.0f; }
   float jump() const { return kind == Kind::Mesh ? mesh->jump() : 0.0f; }
+  /// Mesh: a world point in the mesh's own frame, and a local direction in world coordinates.
+  Vec3 toLocal(float inX, float inY, float inZ) const {
+    const Vec3 d{inX - a.x, inY - a.y, inZ - a.z};
+    return {dot(d, rx), dot(d, ry), dot(d, rz)};
+  }
+  Vec3 toWorld(Vec3 inN) const { return rx * inN.x + ry * inN.y + rz * inN.z; }
 };
 
 /// Phi(d) and Phi'(d) for 0 <= d <= h, tabulated once from the scene's kernel and particle spacing.

@@ -234,20 +234,19 @@ inline T MeshSdf::blend(const T* inNodes, const Cell& inC) const {
   return (c00 * (1 - v) + c10 * v) * (1 - w) + (c01 * (1 - v) + c11 * v) * w;
 }
 
-float MeshSdf::distanceOnly(Vec3 inP) const {
-  const Vec3 l = lo(), u = hi();
-  if (!(inP.x > l.x && inP.y > l.y && inP.z > l.z && inP.x < u.x && inP.y < u.y && inP.z < u.z)) return m_band;
-  return blend(m_d.data(), locate(inP));
+// Outside the grid a point is at least the band away (NaN coordinates land there too and read as "no wall").
+inline bool MeshSdf::contains(Vec3 inP) const {
+  return inP.x > m_origin.x && inP.y > m_origin.y && inP.z > m_origin.z && inP.x < m_hi.x && inP.y < m_hi.y && inP.z < m_hi.z;
 }
+
+float MeshSdf::distanceOnly(Vec3 inP) const { return contains(inP) ? blend(m_d.data(), locate(inP)) : m_band; }
 
 inline std::size_t MeshSdf::blockOf(const Cell& inC) const {
   return (std::size_t(inC.k >> 1) * std::size_t(m_bny) + std::size_t(inC.j >> 1)) * std::size_t(m_bnx) + std::size_t(inC.i >> 1);
 }
 
 float MeshSdf::distance(Vec3 inP, Vec3& outN) const {
-  const Vec3 l = lo(), u = hi();
-  // Outside the grid: at least the band away (NaN coordinates land here too and read as "no wall").
-  if (!(inP.x > l.x && inP.y > l.y && inP.z > l.z && inP.x < u.x && inP.y < u.y && inP.z < u.z)) {
+  if (!contains(inP)) {
     outN = {0, 0, 1};
     return m_band;
   }
@@ -255,8 +254,7 @@ float MeshSdf::distance(Vec3 inP, Vec3& outN) const {
 }
 
 float MeshSdf::distanceNear(Vec3 inP, float inNear, Vec3& outN) const {
-  const Vec3 l = lo(), u = hi();
-  if (!(inP.x > l.x && inP.y > l.y && inP.z > l.z && inP.x < u.x && inP.y < u.y && inP.z < u.z)) {
+  if (!contains(inP)) {
     outN = {0, 0, 1};
     return m_band;
   }
@@ -269,8 +267,7 @@ float MeshSdf::distanceNear(Vec3 inP, float inNear, Vec3& outN) const {
   return sample(c, outN);
 }
 
-inline float MeshSdf::sample(const Cell& inC, Vec3& outN) const {
-  const Cell& c = inC;
+inline float MeshSdf::sample(const Cell& c, Vec3& outN) const {
   const float d = blend(m_d.data(), c);
   // Beyond the support radius (2/3 of the band) no caller uses the normal: the wall term ignores d >= h
   // and contacts need d < s / 2. Most particles are there, so the normal is not interpolated.

@@ -61,14 +61,16 @@ class MeshSdf {
     float u, v, w;
     int i, j, k;
   };
-  /// For a point inside the grid (lo() < p < hi(), which every caller checks first).
+  /// Whether a point lies strictly inside the grid, lo() < p < hi().
+  bool contains(Vec3 inP) const;
+  /// For a point inside the grid (contains(p), which every caller checks first).
   Cell locate(Vec3 inP) const;
   template <class T>
   T blend(const T* inNodes, const Cell& inC) const;
   void measureBounds();
   void buildBlocks();
   /// distance() for a point inside the grid, from its cell.
-  float sample(const Cell& inC, Vec3& outN) const;
+  float sample(const Cell& c, Vec3& outN) const;
   std::size_t blockOf(const Cell& inC) const;
 
   Vec3 m_origin;

@@ -159,10 +159,9 @@ SolveReport DfsphSolver::solve(const DfsphContext& inCtx, ParticleStore& ioStore
   // linear in P and independent of v, so the two increments go in one pass, v -= dt_v [P_v terms] +
   // dt [P terms], with P_v dt_v / dt added to this solve's first increment (B&K's order otherwise: only
   // the force effects and the CFL step, between the two solves, see v without the divergence increment).
-  const float pendingDt = inDivergence ? 0.0f : m_pendingDt;
-  const float pendingScale = pendingDt / dt;
+  // The divergence solve defers only when this solve is warm-started, so the warm start always takes it.
+  const float pendingScale = inDivergence ? 0.0f : m_pendingDt / dt;
   m_pendingDt = 0.0f;
-  if (!warm && pendingDt > 0.0f) pressureVelocity(delta, pendingDt);
   if (warm) {
     const auto warmStart = [&](uint32_t inI, float inDrho) {
       const float last = stored[inI] * warmScale;

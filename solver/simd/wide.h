@@ -261,7 +261,7 @@ inline int compressStoreIndex(int32_t* outP, MaskX inM, FloatX inIndex) {
 // The two loads of a listed pass's neighbour values. Zen 3's hardware gather of 8 floats costs as much
 // as 8 scalar loads plus their inserts twice over (measured: a 40-pair sum of one value took 32 ns per
 // particle by vgatherdps, 16 ns by scalar loads; of three values 58 ns by three gathers, 21 ns by one
-// 16-byte load per neighbour and a transpose), so both load lane by lane from int32 indices.
+// 16-byte load per neighbour and a transpose), so both load lane by lane from int32 offsets.
 
 /// inBase[j] for the W offsets 4 j at inOffset (lane k from inOffset[k]).
 inline FloatX loadLanes(const float* inBase, const int32_t* inOffset, FloatX) {
