@@ -9,15 +9,17 @@ add_library(sph_solver STATIC
   colliders/collider.cpp
   colliders/mesh_sdf.cpp
   passes/sph_passes.cpp
+  colliders/collide.cpp
   pressure/dfsph_solver.cpp
   effects/effect_registry.cpp
   effects/viscosity_muller2003.cpp
   effects/xsph.cpp
   emitters/emitter.cpp
+  probes/probes.cpp
   io/scene_loader.cpp
   io/frame_writer.cpp
   io/stl_loader.cpp
-  io/triangle_mesh.cpp
+  geometry/triangle_mesh.cpp
   world.cpp
   step.cpp
 )

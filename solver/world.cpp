@@ -1,71 +1,123 @@
-// World construction, statistics and hashing. The step itself is in step.cpp.
+// World construction, statistics and hashing, and the public World's calls into World::Impl. The step
+// itself is in step.cpp.
 #include "sph/world.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
+#include "core/limits.h"
 #include "kernels/lattice_sum.h"
+#include "world_impl.h"
 
 namespace sph {
 
-World::World(const SceneDesc& inScene, int inThreads) : m_scene(inScene), m_pool(inThreads) {}
+World::World(std::unique_ptr<Impl> inImpl) : m_impl(std::move(inImpl)) {}
 World::~World() = default;
 
-Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThreads) {
-  std::unique_ptr<World> w(new World(inScene, inThreads));
+StepStatus World::step(float inMaxDt) { return m_impl->step(inMaxDt); }
+StepStatus World::advanceTo(double inTime) { return m_impl->advanceTo(inTime); }
+double World::time() const { return m_impl->m_time; }
+uint64_t World::steps() const { return m_impl->m_steps; }
+const SceneDesc& World::scene() const { return m_impl->m_scene; }
+const ParticleStore& World::particles() const { return m_impl->m_store; }
+ParticleStore& World::particles() { return m_impl->m_store; }
+const TaskPool& World::pool() const { return m_impl->m_pool; }
+const CellGrid& World::grid() const { return m_impl->m_grid; }
+const std::vector<Primitive>& World::primitives() const { return m_impl->m_prims; }
+const std::vector<Emitter>& World::emitters() const { return m_impl->m_emitters; }
+const std::vector<std::unique_ptr<Effect>>& World::effects() const { return m_impl->m_effects; }
+const StageTimes& World::stageTimes() const { return m_impl->m_times; }
+void World::resetStageTimes() { m_impl->m_times = StageTimes{}; }
+float World::supportRadius() const { return m_impl->m_h; }
+float World::speedOfSound() const { return m_impl->m_cs; }
+FrameStats World::stats() const { return m_impl->stats(); }
+uint64_t World::stateHash() const { return m_impl->stateHash(); }
+
+namespace {
+
+/// What World::create checks of a scene built in code (the loader reports the same against JSON paths).
+Errors checkScene(const SceneDesc& inScene) {
   Errors errors;
   if (const char* cpu = simd::checkCpuSupport(); cpu[0] != '\0') errors.push_back(cpu);
   const FluidDesc& f = inScene.fluid;
-  if (!(f.spacing > 0.0f) || !(f.restDensity > 0.0f) || !(f.supportFactor >= 1.0f)) {
+  if (!(f.spacing > 0.0f) || !(f.restDensity > 0.0f) || !(f.supportFactor >= 1.0f))
     errors.push_back("scene: fluid spacing and rest_density must be > 0 and support_factor >= 1");
-  }
-  if (inScene.solver.gamma < 1.0f || inScene.solver.gamma > 7.0f ||
-      inScene.solver.gamma != std::floor(inScene.solver.gamma)) {
-    errors.push_back("scene: solver gamma must be an integer in 1..7");
-  }
-  if (!errors.empty()) return errors;
+  if (!isValidGamma(inScene.solver.gamma))
+    errors.push_back("scene: solver gamma must be an integer in " + std::to_string(kMinGamma) + ".." + std::to_string(kMaxGamma));
+  for (std::size_t k = 0; k < inScene.emitters.size(); ++k)
+    if (inScene.emitters[k].collider >= int(inScene.colliders.size()))
+      errors.push_back("scene: /emitters/" + std::to_string(k) + "/collider: no collider " +
+                       std::to_string(inScene.emitters[k].collider));
+  return errors;
+}
 
-  w->m_h = f.spacing * f.supportFactor;
-  w->m_grid.setRadius(w->m_h);
-  w->m_grid.setMode(inScene.neighborMode);
-  w->m_pOverRho2 = w->m_store.addColumn("p_over_rho2", ColumnKind::Float, Persistence::Scratch);
-  w->m_vol = w->m_store.addColumn("volume", ColumnKind::Float, Persistence::Scratch);
-  w->m_wgx = w->m_store.addColumn("wall_grad_x", ColumnKind::Float, Persistence::Scratch);
-  w->m_wgy = w->m_store.addColumn("wall_grad_y", ColumnKind::Float, Persistence::Scratch);
-  w->m_wgz = w->m_store.addColumn("wall_grad_z", ColumnKind::Float, Persistence::Scratch);
-  w->m_clearance = w->m_store.addColumn("wall_clearance", ColumnKind::Float, Persistence::Scratch);
-  auto prims = buildPrimitives(inScene.colliders, f.spacing, w->m_h);
+/// Lattice points of a block along one axis, particles at lo + (i + 1/2) s.
+uint32_t latticeCount(float inLo, float inHi, float inS) {
+  return static_cast<uint32_t>(std::max(0.0f, std::floor((inHi - inLo) / inS + 1e-4f)));
+}
+
+}  // namespace
+
+World::Impl::Impl(const SceneDesc& inScene, int inThreads) : m_scene(inScene), m_pool(inThreads) {}
+
+Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThreads) {
+  if (Errors errors = checkScene(inScene); !errors.empty()) return errors;
+  auto impl = std::make_unique<Impl>(inScene, inThreads);
+  Impl& w = *impl;
+  const FluidDesc& f = inScene.fluid;
+  w.m_h = f.spacing * f.supportFactor;
+  w.m_grid.setRadius(w.m_h);
+  w.m_grid.setMode(inScene.neighborMode);
+  w.m_pOverRho2 = w.m_store.addColumn("p_over_rho2", ColumnKind::Float, Persistence::Scratch);
+  w.m_vol = w.m_store.addColumn("volume", ColumnKind::Float, Persistence::Scratch);
+  w.m_wgx = w.m_store.addColumn("wall_grad_x", ColumnKind::Float, Persistence::Scratch);
+  w.m_wgy = w.m_store.addColumn("wall_grad_y", ColumnKind::Float, Persistence::Scratch);
+  w.m_wgz = w.m_store.addColumn("wall_grad_z", ColumnKind::Float, Persistence::Scratch);
+  w.m_clearance = w.m_store.addColumn("wall_clearance", ColumnKind::Float, Persistence::Scratch);
+  auto prims = buildPrimitives(inScene.colliders, f.spacing, w.m_h);
   if (!prims) return prims.errors();
-  w->m_prims = std::move(prims.value());
-  if (!w->m_prims.empty()) w->m_wallTable = WallKernelTable(f.kernel, w->m_h, f.spacing);
-
+  w.m_prims = std::move(prims.value());
+  if (!w.m_prims.empty()) w.m_wallTable = WallKernelTable(f.kernel, w.m_h, f.spacing);
+  Errors errors;
   for (std::size_t k = 0; k < inScene.effects.size(); ++k) {
-    auto effect = createEffect(inScene.effects[k], w->m_store, "scene: /effects/" + std::to_string(k));
-    if (!effect) {
-      errors.insert(errors.end(), effect.errors().begin(), effect.errors().end());
-      continue;
-    }
-    w->m_effects.push_back(std::move(effect.value()));
+    auto effect = createEffect(inScene.effects[k], w.m_store, "scene: /effects/" + std::to_string(k));
+    if (effect) w.m_effects.push_back(std::move(effect.value()));
+    else errors.insert(errors.end(), effect.errors().begin(), effect.errors().end());
   }
   if (!errors.empty()) return errors;
-
-  // Moving bodies at their t = 0 pose, for blocks clear of walls.
-  w->poseBodies(0.0);
-  // Fill the blocks: particles at min + (i + 1/2) s, so the first layer sits s/2 from a wall at min.
+  // Moving bodies at their t = 0 pose, for blocks clear of walls. The mass puts the lattice at rest
+  // density under the scene's kernel (see latticeSum).
+  w.poseBodies(0.0);
   const float s = f.spacing;
-  // The mass that puts the lattice at rest density under the scene's kernel (see latticeSum).
-  const float mass = static_cast<float>(f.restDensity * s * s * s / latticeSum(f.kernel, w->m_h, s));
+  const float mass = static_cast<float>(f.restDensity * s * s * s / latticeSum(f.kernel, w.m_h, s));
   float topZ = -1e30f, lowZ = 1e30f, maxV = 0.0f;
-  for (const BlockDesc& b : inScene.blocks) {
-    const auto count = [&](float inLo, float inHi) {
-      return static_cast<uint32_t>(std::max(0.0f, std::floor((inHi - inLo) / s + 1e-4f)));
-    };
-    const uint32_t nx = count(b.min.x, b.max.x), ny = count(b.min.y, b.max.y), nz = count(b.min.z, b.max.z);
+  if (auto filled = w.fillBlocks(mass, topZ, lowZ, maxV); !filled) return filled.errors();
+  w.m_cs = w.chooseSpeedOfSound(topZ, lowZ, maxV);
+  w.m_nextId = w.m_store.size();
+  for (const EmitterDesc& e : inScene.emitters) w.m_emitters.emplace_back(e, f.spacing, mass);
+  if (inScene.solver.type == SolverType::Dfsph) {
+    // A full neighbourhood: the particles of a cubic lattice within h, (4/3) pi (h / s)^3.
+    const float expected = 4.18879f * f.supportFactor * f.supportFactor * f.supportFactor;
+    w.m_dfsph = std::make_unique<DfsphSolver>(w.m_store, inScene.solver, expected);
+    // Force effects that read the neighbours' velocities sum over the divergence solve's pair list, which
+    // then also stores each pair's distance.
+    for (const auto& e : w.m_effects)
+      if (e->needs().neighbourVelocities && e->stage() == EffectStage::Forces) w.m_dfsph->listDistances(true);
+  }
+  w.m_tait = f.restDensity * w.m_cs * w.m_cs / inScene.solver.gamma;
+  return std::unique_ptr<World>(new World(std::move(impl)));
+}
+
+Result<bool> World::Impl::fillBlocks(float inMass, float& outTopZ, float& outLowZ, float& outMaxV) {
+  const float s = m_scene.fluid.spacing;
+  for (const BlockDesc& b : m_scene.blocks) {
+    const uint32_t nx = latticeCount(b.min.x, b.max.x, s), ny = latticeCount(b.min.y, b.max.y, s),
+                   nz = latticeCount(b.min.z, b.max.z, s);
     const uint64_t total = uint64_t(nx) * ny * nz;
-    if (total > 50'000'000ull) {
-      return Errors{"scene: a block holds " + std::to_string(total) +
-                    " particles (limit 50 000 000); raise fluid.spacing or shrink the block"};
+    if (total > kMaxParticles) {
+      return Errors{"scene: a block holds " + std::to_string(total) + " particles (limit " +
+                    std::to_string(kMaxParticles) + "); raise fluid.spacing or shrink the block"};
     }
     // A cylinder keeps the lattice points inside the ellipse inscribed in the box's x-y extent; a block
     // clear of walls drops those closer than s/2 to a collider, as an emitter does (a fill that follows
@@ -77,7 +129,7 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
         if (u * u + v * v > 1.0f) return false;
       }
       if (b.clearOfWalls)
-        for (const Primitive& prim : w->m_prims)
+        for (const Primitive& prim : m_prims)
           if (prim.distanceOnly(inP.x, inP.y, inP.z) < 0.5f * s) return false;
       return true;
     };
@@ -89,56 +141,40 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
           const Vec3 q{b.min.x + (float(i) + 0.5f) * s, b.min.y + (float(j) + 0.5f) * s, b.min.z + (float(k) + 0.5f) * s};
           if (keep(q)) points.push_back(q);
         }
-    uint32_t first = w->m_store.append(static_cast<uint32_t>(points.size()));
-    ParticleStore& st = w->m_store;
+    uint32_t first = m_store.append(static_cast<uint32_t>(points.size()));
     for (const Vec3& q : points) {
-      st.floats(ParticleStore::kPosX)[first] = q.x;
-      st.floats(ParticleStore::kPosY)[first] = q.y;
-      st.floats(ParticleStore::kPosZ)[first] = q.z;
-      st.floats(ParticleStore::kVelX)[first] = b.velocity.x;
-      st.floats(ParticleStore::kVelY)[first] = b.velocity.y;
-      st.floats(ParticleStore::kVelZ)[first] = b.velocity.z;
-      st.floats(ParticleStore::kMass)[first] = mass;
-      st.uints(ParticleStore::kId)[first] = first;
+      m_store.floats(ParticleStore::kPosX)[first] = q.x;
+      m_store.floats(ParticleStore::kPosY)[first] = q.y;
+      m_store.floats(ParticleStore::kPosZ)[first] = q.z;
+      m_store.floats(ParticleStore::kVelX)[first] = b.velocity.x;
+      m_store.floats(ParticleStore::kVelY)[first] = b.velocity.y;
+      m_store.floats(ParticleStore::kVelZ)[first] = b.velocity.z;
+      m_store.floats(ParticleStore::kMass)[first] = inMass;
+      m_store.uints(ParticleStore::kId)[first] = first;
       ++first;
     }
-    topZ = std::max(topZ, b.max.z);
-    lowZ = std::min(lowZ, b.min.z);
-    maxV = std::max(maxV, length(b.velocity));
+    outTopZ = std::max(outTopZ, b.max.z);
+    outLowZ = std::min(outLowZ, b.min.z);
+    outMaxV = std::max(outMaxV, length(b.velocity));
   }
-  for (const ColliderDesc& c : inScene.colliders) {
-    if (c.type == ColliderType::Plane && std::abs(normalize(c.normal).z) > 0.5f) lowZ = std::min(lowZ, c.point.z);
-    if (c.type == ColliderType::OpenBox) lowZ = std::min(lowZ, c.min.z);
-    if (c.type == ColliderType::Sphere) lowZ = std::min(lowZ, c.center.z - c.radius);
-  }
-  // Speed of sound: 10 x the largest expected speed keeps density fluctuations near 1 %
-  // (Becker & Teschner 2007, sec. 3: eta ~ v^2 / c^2).
-  float cs = inScene.solver.speedOfSound;
-  if (cs <= 0.0f) {
-    const float g = length(inScene.gravity);
-    const float fall = topZ > lowZ ? std::sqrt(2.0f * g * (topZ - lowZ)) : 0.0f;
-    cs = std::max(1.0f, 10.0f * (fall + maxV));
-  }
-  w->m_cs = cs;
-  w->m_nextId = w->m_store.size();
-  for (std::size_t k = 0; k < inScene.emitters.size(); ++k) {
-    const EmitterDesc& e = inScene.emitters[k];
-    if (e.collider >= int(inScene.colliders.size()))
-      return Errors{"scene: /emitters/" + std::to_string(k) + "/collider: no collider " + std::to_string(e.collider)};
-    w->m_emitters.emplace_back(e, f.spacing, mass);
-  }
-  if (inScene.solver.type == SolverType::Dfsph) {
-    // A full neighbourhood: the particles of a cubic lattice within h, (4/3) pi (h / s)^3.
-    const float expected = 4.18879f * f.supportFactor * f.supportFactor * f.supportFactor;
-    w->m_dfsph = std::make_unique<DfsphSolver>(w->m_store, inScene.solver, expected);
-    for (const auto& e : w->m_effects)
-      if (e->readsPairList() && e->stage() == EffectStage::Forces) w->m_dfsph->listDistances(true);
-  }
-  w->m_tait = f.restDensity * cs * cs / inScene.solver.gamma;
-  return w;
+  return true;
 }
 
-FrameStats World::stats() const {
+float World::Impl::chooseSpeedOfSound(float inTopZ, float inLowZ, float inMaxV) const {
+  if (m_scene.solver.speedOfSound > 0.0f) return m_scene.solver.speedOfSound;
+  for (const ColliderDesc& c : m_scene.colliders) {
+    if (c.type == ColliderType::Plane && std::abs(normalize(c.normal).z) > 0.5f) inLowZ = std::min(inLowZ, c.point.z);
+    if (c.type == ColliderType::OpenBox) inLowZ = std::min(inLowZ, c.min.z);
+    if (c.type == ColliderType::Sphere) inLowZ = std::min(inLowZ, c.center.z - c.radius);
+  }
+  // 10 x the largest expected speed keeps density fluctuations near 1 % (Becker & Teschner 2007, sec. 3:
+  // eta ~ v^2 / c^2).
+  const float g = length(m_scene.gravity);
+  const float fall = inTopZ > inLowZ ? std::sqrt(2.0f * g * (inTopZ - inLowZ)) : 0.0f;
+  return std::max(1.0f, 10.0f * (fall + inMaxV));
+}
+
+FrameStats World::Impl::stats() const {
   FrameStats st;
   st.time = m_time;
   st.steps = m_steps;
@@ -150,16 +186,13 @@ FrameStats World::stats() const {
   st.particles = n;
   if (n == 0) return st;
   const float rho0 = m_scene.fluid.restDensity;
-  const float* x = m_store.floats(ParticleStore::kPosX);
-  const float* z = m_store.floats(ParticleStore::kPosZ);
   const float* vx = m_store.floats(ParticleStore::kVelX);
   const float* vy = m_store.floats(ParticleStore::kVelY);
   const float* vz = m_store.floats(ParticleStore::kVelZ);
   const float* m = m_store.floats(ParticleStore::kMass);
   const float* rho = m_store.floats(ParticleStore::kDensity);
   double ke = 0, errSum = 0;
-  float errMax = 0, vMax2 = 0, front = -1e30f, column = -1e30f;
-  const BlockDesc* first = m_scene.blocks.empty() ? nullptr : &m_scene.blocks[0];
+  float errMax = 0, vMax2 = 0;
   for (uint32_t i = 0; i < n; ++i) {
     const float v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
     ke += 0.5 * m[i] * v2;
@@ -167,21 +200,15 @@ FrameStats World::stats() const {
     const float err = (rho[i] - rho0) / rho0;
     errMax = std::max(errMax, err);
     errSum += std::max(err, 0.0f);
-    front = std::max(front, x[i]);
-    if (first != nullptr && x[i] < first->min.x + 2.0f * m_scene.fluid.spacing) column = std::max(column, z[i]);
   }
   st.kineticEnergy = ke;
   st.maxDensityError = errMax;
   st.meanDensityError = static_cast<float>(errSum / n);
   st.maxSpeed = std::sqrt(vMax2);
-  if (first != nullptr) {
-    st.surgeFront = front - first->min.x;
-    st.columnHeight = column > -1e29f ? column - first->min.z : 0.0f;
-  }
   return st;
 }
 
-uint64_t World::stateHash() const {
+uint64_t World::Impl::stateHash() const {
   // FNV-1a over (id, x, y, z, vx, vy, vz) in id order, so the sort order does not matter.
   const uint32_t n = m_store.size();
   std::vector<uint32_t> byId(n);

@@ -34,7 +34,7 @@ inline void expectSane(const World& inW, uint32_t inCount, double inMaxKinetic) 
       ASSERT_GE(p.distance(x, y, z, n), r * (1.0f - 1e-3f)) << "particle " << i << " inside a collider at (" << x
                                                             << ", " << y << ", " << z << ")";
       if (p.kind == Primitive::Kind::OpenBox) {
-        ASSERT_TRUE(x > p.a.x && x < p.b.x && y > p.a.y && y < p.b.y && z > p.a.z) << "particle " << i << " left the tank";
+        ASSERT_TRUE(x > p.boxMin.x && x < p.boxMax.x && y > p.boxMin.y && y < p.boxMax.y && z > p.boxMin.z) << "particle " << i << " left the tank";
       }
     }
   }

@@ -63,6 +63,7 @@ def dam_scene(s, duration, a=0.1):
         "colliders": [{"type": "open_box", "min": [0, 0, 0], "max": [5 * a, a, 4 * a], "thickness": 2.5 * s}],
         "effects": [{"type": "viscosity", "nu": 0.001}],
         "output": {"ply": False, "csv": True, "every": 1},
+        "probes": ["surge_front", "column_height"],
     }
 
 

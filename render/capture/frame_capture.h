@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/result.h"
+#include "sph/result.h"
 
 namespace sph::gl {
 

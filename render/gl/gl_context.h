@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "core/result.h"
+#include "sph/result.h"
 
 struct GLFWwindow;
 

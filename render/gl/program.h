@@ -5,7 +5,7 @@
 
 #include <initializer_list>
 
-#include "core/result.h"
+#include "sph/result.h"
 
 namespace sph::gl {
 

@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "core/result.h"
+#include "sph/result.h"
 
 namespace sph::gl {
 

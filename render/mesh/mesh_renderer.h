@@ -7,9 +7,9 @@
 
 #include <glm/glm.hpp>
 
-#include "core/result.h"
+#include "sph/result.h"
 #include "gl/program.h"
-#include "io/triangle_mesh.h"
+#include "geometry/triangle_mesh.h"
 
 namespace sph::gl {
 

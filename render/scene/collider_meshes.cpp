@@ -31,14 +31,14 @@ std::vector<IndexedMesh> colliderMeshes(const std::vector<Primitive>& inPrims, f
   for (const Primitive& p : inPrims) {
     switch (p.kind) {
       case Primitive::Kind::HalfSpace: {
-        const Vec3 n = p.b;
+        const Vec3 n = p.planeNormal;
         const Vec3 t0 = normalize(std::abs(n.z) < 0.9f ? Vec3{-n.y, n.x, 0} : Vec3{1, 0, 0} - n * n.x);
         const Vec3 t1{n.y * t0.z - n.z * t0.y, n.z * t0.x - n.x * t0.z, n.x * t0.y - n.y * t0.x};
         IndexedMesh m;
         const float e = inPlaneExtent;
         for (float s : {-1.0f, 1.0f})
           for (float t : {-1.0f, 1.0f}) {
-            m.positions.push_back(p.a + t0 * (s * e) + t1 * (t * e));
+            m.positions.push_back(p.planePoint + t0 * (s * e) + t1 * (t * e));
             m.normals.push_back(n);
           }
         m.indices = {0, 1, 3, 0, 3, 2};
@@ -52,7 +52,7 @@ std::vector<IndexedMesh> colliderMeshes(const std::vector<Primitive>& inPrims, f
         const Icosphere ico = makeIcosphere(4);
         IndexedMesh m;
         for (const glm::vec3& v : ico.positions) {
-          m.positions.push_back(p.a + Vec3{v.x, v.y, v.z} * p.r);
+          m.positions.push_back(p.ballCentre + Vec3{v.x, v.y, v.z} * p.ballRadius);
           m.normals.push_back({v.x, v.y, v.z});
         }
         m.indices = ico.indices;
@@ -60,8 +60,8 @@ std::vector<IndexedMesh> colliderMeshes(const std::vector<Primitive>& inPrims, f
         break;
       }
       case Primitive::Kind::OpenBox: {
-        const Vec3 lo = p.a, hi = p.b;
-        const float t = p.r;
+        const Vec3 lo = p.boxMin, hi = p.boxMax;
+        const float t = p.boxWall;
         IndexedMesh all;
         auto append = [&](const IndexedMesh& inM) {
           const uint32_t base = static_cast<uint32_t>(all.positions.size());

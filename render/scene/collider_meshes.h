@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "colliders/collider.h"
-#include "io/triangle_mesh.h"
+#include "geometry/triangle_mesh.h"
 
 namespace sph::gl {
 

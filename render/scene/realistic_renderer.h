@@ -14,7 +14,7 @@
 
 #include <glm/glm.hpp>
 
-#include "core/result.h"
+#include "sph/result.h"
 #include "fluid/fluid_renderer.h"
 #include "gl/program.h"
 #include "gl/render_target.h"

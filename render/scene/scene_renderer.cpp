@@ -30,14 +30,14 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(const World& inWorl
   };
   for (const BlockDesc& b : inWorld.scene().blocks) grow(b.min, b.max);
   for (const Primitive& p : inWorld.primitives()) {
-    if (p.kind == Primitive::Kind::OpenBox) grow(p.a, p.b);
-    if (p.kind == Primitive::Kind::Ball) grow(p.a - Vec3{p.r, p.r, p.r}, p.a + Vec3{p.r, p.r, p.r});
+    if (p.kind == Primitive::Kind::OpenBox) grow(p.boxMin, p.boxMax);
+    if (p.kind == Primitive::Kind::Ball) grow(p.ballCentre - Vec3{p.ballRadius, p.ballRadius, p.ballRadius}, p.ballCentre + Vec3{p.ballRadius, p.ballRadius, p.ballRadius});
     if (p.kind == Primitive::Kind::Mesh) {
       // The mesh's local bounds, through its current pose (the eight corners).
       const Vec3 ml = p.mesh->lo(), mh = p.mesh->hi();
       for (int c = 0; c < 8; ++c) {
         const Vec3 q{(c & 1) ? mh.x : ml.x, (c & 2) ? mh.y : ml.y, (c & 4) ? mh.z : ml.z};
-        const Vec3 w = p.a + p.rx * q.x + p.ry * q.y + p.rz * q.z;
+        const Vec3 w = p.origin + p.rx * q.x + p.ry * q.y + p.rz * q.z;
         grow(w, w);
       }
     }
@@ -84,7 +84,7 @@ void SceneRenderer::updatePoses(const std::vector<Primitive>& inPrims) {
     m[0] = glm::vec4(p.rx.x, p.rx.y, p.rx.z, 0.0f);
     m[1] = glm::vec4(p.ry.x, p.ry.y, p.ry.z, 0.0f);
     m[2] = glm::vec4(p.rz.x, p.rz.y, p.rz.z, 0.0f);
-    m[3] = glm::vec4(p.a.x, p.a.y, p.a.z, 1.0f);
+    m[3] = glm::vec4(p.origin.x, p.origin.y, p.origin.z, 1.0f);
     m_meshes->meshes()[mesh].model = m;
   }
 }

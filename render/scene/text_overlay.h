@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "core/result.h"
+#include "sph/result.h"
 #include "gl/program.h"
 
 namespace sph::gl {

@@ -11,7 +11,7 @@
 #include <glm/glm.hpp>
 
 #include "core/parallel.h"
-#include "core/result.h"
+#include "sph/result.h"
 #include "gl/mapped_ring.h"
 #include "gl/program.h"
 #include "particles/particle_store.h"

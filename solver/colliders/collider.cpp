@@ -1,7 +1,6 @@
 // Primitive distances, the wall-kernel table, and collider expansion (see collider.h).
 #include "colliders/collider.h"
 
-#include "io/stl_loader.h"
 
 #include <algorithm>
 #include <cmath>
@@ -41,8 +40,8 @@ float boxSdf(Vec3 inP, Vec3 inLo, Vec3 inHi, Vec3& outN) {
 float Primitive::distance(float inX, float inY, float inZ, Vec3& outN) const {
   switch (kind) {
     case Kind::HalfSpace:
-      outN = b;
-      return (inX - a.x) * b.x + (inY - a.y) * b.y + (inZ - a.z) * b.z;
+      outN = planeNormal;
+      return (inX - planePoint.x) * planeNormal.x + (inY - planePoint.y) * planeNormal.y + (inZ - planePoint.z) * planeNormal.z;
     case Kind::Mesh: {
       Vec3 n;
       const float dist = mesh->distance(toLocal(inX, inY, inZ), n);
@@ -50,14 +49,15 @@ float Primitive::distance(float inX, float inY, float inZ, Vec3& outN) const {
       return dist;
     }
     case Kind::Ball: {
-      const Vec3 d{inX - a.x, inY - a.y, inZ - a.z};
+      const Vec3 d{inX - ballCentre.x, inY - ballCentre.y, inZ - ballCentre.z};
       const float l = length(d);
       outN = l > 0.0f ? d * (1.0f / l) : Vec3{0, 0, 1};
-      return l - r;
+      return l - ballRadius;
     }
     case Kind::OpenBox: {
       const Vec3 p{inX, inY, inZ};
-      const float t = r;
+      const float t = boxWall;
+      const Vec3 a = boxMin, b = boxMax;
       Vec3 nOuter, nCavity;
       const float dOuter = boxSdf(p, {a.x - t, a.y - t, a.z - t}, {b.x + t, b.y + t, b.z}, nOuter);
       // The cavity reaches far above the rim, so its top face never matters.
@@ -84,6 +84,7 @@ float Primitive::distanceOnly(float inX, float inY, float inZ) const {
 }
 
 int Primitive::walls(float inX, float inY, float inZ, float inNear, float* outD, Vec3* outN) const {
+  const Vec3 a = boxMin, b = boxMax;
   if (kind == Kind::OpenBox && inX > a.x && inX < b.x && inY > a.y && inY < b.y && inZ > a.z && inZ < b.z) {
     outD[0] = inX - a.x, outN[0] = {1, 0, 0};
     outD[1] = b.x - inX, outN[1] = {-1, 0, 0};
@@ -166,7 +167,7 @@ void movePrimitive(Primitive& ioP, const ColliderDesc& inC, double inT) {
   ioP.rx = rotateAbout(ioP.baseRx, k, th);
   ioP.ry = rotateAbout(ioP.baseRy, k, th);
   ioP.rz = rotateAbout(ioP.baseRz, k, th);
-  ioP.a = ioP.pivot + rotateAbout(ioP.baseA - ioP.pivot, k, th);
+  ioP.origin = ioP.pivot + rotateAbout(ioP.baseOrigin - ioP.pivot, k, th);
   ioP.omega = k * (degPerS * 3.14159265f / 180.0f);
 }
 
@@ -181,33 +182,34 @@ Result<std::vector<Primitive>> buildPrimitives(const std::vector<ColliderDesc>& 
       case ColliderType::Plane:
         // The solid lies behind the plane: its outward normal is the plane normal.
         p.kind = Primitive::Kind::HalfSpace;
-        p.a = c.point;
-        p.b = normalize(c.normal);
+        p.planePoint = c.point;
+        p.planeNormal = normalize(c.normal);
         out.push_back(p);
         break;
       case ColliderType::Sphere:
         p.kind = Primitive::Kind::Ball;
-        p.a = c.center;
-        p.r = c.radius;
+        p.ballCentre = c.center;
+        p.ballRadius = c.radius;
         out.push_back(p);
         break;
       case ColliderType::OpenBox:
         p.kind = Primitive::Kind::OpenBox;
-        p.a = c.min;
-        p.b = c.max;
-        p.r = c.thickness;
+        p.boxMin = c.min;
+        p.boxMax = c.max;
+        p.boxWall = c.thickness;
         out.push_back(p);
         break;
       case ColliderType::Mesh: {
-        auto stl = loadStl(c.file);
-        if (!stl) {
-          errors.insert(errors.end(), stl.errors().begin(), stl.errors().end());
+        if (!c.mesh) {
+          errors.push_back(c.file + ": mesh collider without its triangles; load the scene with loadScene, or "
+                           "call loadMeshes (io/stl_loader.h) on a scene built in code");
           break;
         }
-        IndexedMesh mesh = weld(stl.value().soup);
+        IndexedMesh mesh = *c.mesh;
         for (Vec3& v : mesh.positions) v = v * c.scale;
         MeshSdf::Params params;
         params.cellSize = 0.5f * inSpacing;
+        params.normalReach = inH;
         params.band = 1.5f * inH;
         params.thickness = c.thickness;
         params.shell = !isWatertight(mesh);
@@ -217,14 +219,14 @@ Result<std::vector<Primitive>> buildPrimitives(const std::vector<ColliderDesc>& 
           break;
         }
         p.kind = Primitive::Kind::Mesh;
-        p.a = c.position;
+        p.origin = c.position;
         // The local axes in world coordinates.
         const Vec3 k = normalize(c.rotationAxis);
         const float th = c.rotationDegrees * 3.14159265f / 180.0f;
         p.rx = p.baseRx = rotateAbout({1, 0, 0}, k, th);
         p.ry = p.baseRy = rotateAbout({0, 1, 0}, k, th);
         p.rz = p.baseRz = rotateAbout({0, 0, 1}, k, th);
-        p.baseA = c.position;
+        p.baseOrigin = c.position;
         p.pivot = c.motion.pivot;
         p.mesh = std::move(sdf.value());
         p.surface = std::make_shared<const IndexedMesh>(std::move(mesh));

@@ -1,8 +1,9 @@
 // Colliders as signed-distance primitives, and the wall term of the density (the boundary handling).
 //
-// Every collider becomes one or more solid primitives with a signed distance phi(x) (negative inside the
-// solid) and an outward normal n = grad phi: a plane is a half-space, a sphere a ball, an open box a
-// shell (floor and four walls of a thickness, no lid).
+// Every collider becomes exactly one solid primitive (the step poses primitive k from collider k) with a
+// signed distance phi(x) (negative inside the solid) and an outward normal n = grad phi: a plane is a
+// half-space, a sphere a ball, an open box a shell (floor and four walls of a thickness, no lid), a mesh
+// its distance field.
 //
 // Wall contribution (the continuous limit of Akinci et al. 2012's boundary particles, as in the density
 // maps of Koschier & Bender 2017, reviewed in Koschier et al. 2019, sec. 5): a wall at distance d fills
@@ -18,21 +19,26 @@
 #include <vector>
 
 #include "colliders/mesh_sdf.h"
-#include "core/result.h"
+#include "sph/result.h"
 #include "kernels/sph_kernels.h"
 #include "sph/math.h"
 #include "sph/scene.h"
 
 namespace sph {
 
-/// One solid primitive with a signed distance.
+/// One solid primitive with a signed distance. Each field belongs to one kind and means one thing.
 struct Primitive {
   enum class Kind : uint8_t { HalfSpace, Ball, OpenBox, Mesh } kind;
-  Vec3 a;                 ///< half-space: point; ball: centre; open box: inner min corner; mesh: position
-  Vec3 b;                 ///< half-space: unit normal (out of the solid); open box: inner max corner
+  Vec3 planePoint;                ///< half-space: a point on its surface
+  Vec3 planeNormal{0, 0, 1};      ///< half-space: unit normal out of the solid
+  Vec3 ballCentre;                ///< ball
+  float ballRadius = 0.0f;        ///< ball
+  Vec3 boxMin, boxMax;            ///< open box: the cavity's corners (its top, z = boxMax.z, is open)
+  float boxWall = 0.0f;           ///< open box: wall and floor thickness
+  Vec3 origin;                    ///< mesh: where its local origin is now
   Vec3 rx{1, 0, 0}, ry{0, 1, 0}, rz{0, 0, 1};  ///< mesh: rotation, the local axes in world coordinates
   std::shared_ptr<const MeshSdf> mesh;       ///< mesh: its distance field in the local frame
-  Vec3 baseA, baseRx{1, 0, 0}, baseRy{0, 1, 0}, baseRz{0, 0, 1};  ///< mesh: the pose before any motion
+  Vec3 baseOrigin, baseRx{1, 0, 0}, baseRy{0, 1, 0}, baseRz{0, 0, 1};  ///< mesh: the pose before any motion
   Vec3 pivot, omega;      ///< moving mesh: rotation pivot and angular velocity [rad/s] (zero when static)
 
   /// Velocity of the solid at a world point (zero for static solids).
@@ -41,7 +47,6 @@ struct Primitive {
     return {omega.y * r.z - omega.z * r.y, omega.z * r.x - omega.x * r.z, omega.x * r.y - omega.y * r.x};
   }
   std::shared_ptr<const IndexedMesh> surface;  ///< mesh: its triangles in the local frame (for drawing)
-  float r = 0.0f;         ///< ball: radius; open box: wall thickness
   float restitution = 0.0f;
   float friction = 0.0f;
 
@@ -63,7 +68,7 @@ struct Primitive {
   float jump() const { return kind == Kind::Mesh ? mesh->jump() : 0.0f; }
   /// Mesh: a world point in the mesh's own frame, and a local direction in world coordinates.
   Vec3 toLocal(float inX, float inY, float inZ) const {
-    const Vec3 d{inX - a.x, inY - a.y, inZ - a.z};
+    const Vec3 d{inX - origin.x, inY - origin.y, inZ - origin.z};
     return {dot(d, rx), dot(d, ry), dot(d, rz)};
   }
   Vec3 toWorld(Vec3 inN) const { return rx * inN.x + ry * inN.y + rz * inN.z; }

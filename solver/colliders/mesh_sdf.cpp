@@ -94,8 +94,8 @@ std::vector<uint8_t> insideByWinding(const IndexedMesh& inMesh, Vec3 inOrigin, f
 
 Result<std::shared_ptr<const MeshSdf>> MeshSdf::build(const IndexedMesh& inMesh, const Params& inParams) {
   if (inMesh.triangles() == 0) return Errors{"mesh collider: the mesh has no triangles"};
-  if (!(inParams.cellSize > 0.0f) || !(inParams.band > inParams.cellSize))
-    return Errors{"mesh collider: cell size must be > 0 and the band wider than one cell"};
+  if (!(inParams.cellSize > 0.0f) || !(inParams.band > inParams.cellSize) || !(inParams.band > inParams.normalReach))
+    return Errors{"mesh collider: cell size must be > 0 and the band wider than one cell and than the normal's reach"};
   auto sdf = std::make_shared<MeshSdf>();
   Vec3 lo, hi;
   bounds(inMesh, lo, hi);
@@ -103,6 +103,7 @@ Result<std::shared_ptr<const MeshSdf>> MeshSdf::build(const IndexedMesh& inMesh,
   sdf->m_origin = lo - Vec3{pad, pad, pad};
   sdf->m_cell = inParams.cellSize;
   sdf->m_band = inParams.band;
+  sdf->m_normalReach = inParams.normalReach;
   const Vec3 ext = hi - lo + Vec3{2 * pad, 2 * pad, 2 * pad};
   const double nodes = std::ceil(ext.x / inParams.cellSize + 1) * std::ceil(ext.y / inParams.cellSize + 1) *
                        std::ceil(ext.z / inParams.cellSize + 1);
@@ -269,15 +270,15 @@ float MeshSdf::distanceNear(Vec3 inP, float inNear, Vec3& outN) const {
 
 inline float MeshSdf::sample(const Cell& c, Vec3& outN) const {
   const float d = blend(m_d.data(), c);
-  // Beyond the support radius (2/3 of the band) no caller uses the normal: the wall term ignores d >= h
-  // and contacts need d < s / 2. Most particles are there, so the normal is not interpolated.
-  if (d > (2.0f / 3.0f) * m_band) {
+  // Beyond the support radius (normalReach) no caller uses the normal: the wall term ignores d >= h and
+  // contacts need d < s / 2. Most particles are there, so the normal is not interpolated.
+  if (d > m_normalReach) {
     outN = {0, 0, 1};
     return d;
   }
   // Normal: the nodes' central-difference gradients, blended with the distance's trilinear weights: one
-  // blend instead of six more samples (before the tenth session: central differences of the interpolated
-  // field half a cell apart). It is also smoother, spanning two cells; in a concave corner (the cup's
+  // blend instead of six more samples (central differences of the interpolated field half a cell apart
+  // cost six). It is also smoother, spanning two cells; in a concave corner (the cup's
   // floor ring) it turns from one face's normal to the other's over a wider band. Measured, tea at rest
   // in the cup: its most compressed particle 5.2 % -> 3.2 % over rest density (averaged over 0.5 s;
   // MeshColliderSlow.TeaAtRestInTheCupHasNoCompressedFloorRing), and in the pour from 7.5 s on, particles

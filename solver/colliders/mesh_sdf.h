@@ -12,8 +12,8 @@
 #include <memory>
 #include <vector>
 
-#include "core/result.h"
-#include "io/triangle_mesh.h"
+#include "sph/result.h"
+#include "geometry/triangle_mesh.h"
 #include "sph/math.h"
 
 namespace sph {
@@ -22,7 +22,8 @@ class MeshSdf {
  public:
   struct Params {
     float cellSize = 0.001f;   ///< grid spacing [m]; a third to a half of the particle spacing
-    float band = 0.01f;        ///< exact distances within this of the surface [m]; > the support radius
+    float normalReach = 0.0067f;  ///< distances up to this get a normal (the support radius h) [m]
+    float band = 0.01f;        ///< exact distances within this of the surface [m]; > normalReach
     float thickness = 0.003f;  ///< shell thickness for open meshes [m]
     bool shell = true;         ///< false: signed distance of a watertight mesh
   };
@@ -32,13 +33,12 @@ class MeshSdf {
   static Result<std::shared_ptr<const MeshSdf>> build(const IndexedMesh& inMesh, const Params& inParams);
 
   /// Distance (negative inside the solid) and unit normal (grad of the field) at a local point. Farther
-  /// than 2/3 of the band (the support radius, as World builds it) the normal is not computed: (0, 0, 1).
+  /// than Params::normalReach the normal is not computed: (0, 0, 1).
   float distance(Vec3 inP, Vec3& outN) const;
   /// As distance() where the distance is below inNear; elsewhere it may return a lower bound >= inNear
   /// instead (with the normal (0, 0, 1)): the least node of the point's block of 2 x 2 x 2 cells, one load
   /// from a table a sixty-fourth the field's size. For the wall term, which ignores walls beyond the
-  /// support radius: most fluid particles lie there, and their sample missed the caches (PROFILING.md,
-  /// fourteenth session).
+  /// support radius: most fluid particles lie there, and their sample missed the caches.
   float distanceNear(Vec3 inP, float inNear, Vec3& outN) const;
   /// The distance alone (one trilinear sample).
   float distanceOnly(Vec3 inP) const;
@@ -75,7 +75,7 @@ class MeshSdf {
 
   Vec3 m_origin;
   Vec3 m_hi;  ///< the last node, m_origin + (n - 1) m_cell per axis
-  float m_cell = 1.0f, m_invCell = 1.0f, m_band = 0.0f, m_offset = 0.0f, m_lipschitz = 0.0f, m_jump = 0.0f;
+  float m_cell = 1.0f, m_invCell = 1.0f, m_band = 0.0f, m_normalReach = 0.0f, m_offset = 0.0f, m_lipschitz = 0.0f, m_jump = 0.0f;
   int m_nx = 0, m_ny = 0, m_nz = 0;
   std::vector<float> m_d;  ///< distance per node
   std::vector<Vec3> m_n;   ///< the distance's gradient per node, by central differences

@@ -11,9 +11,8 @@
 #include <vector>
 
 #include "core/parallel.h"
-#include "core/result.h"
-#include "grid/cell_grid.h"
 #include "grid/pair_list.h"
+#include "sph/result.h"
 #include "kernels/sph_kernels.h"
 #include "passes/fluid_view.h"
 #include "sph/scene.h"
@@ -29,12 +28,22 @@ enum class EffectStage : uint8_t {
 /// What an effect may read and write during one step.
 struct EffectContext {
   const TaskPool& pool;
-  const CellGrid& grid;
   const FluidView& view;
   KernelType kernel;
   float h;
   float dt;
-  ListedPairs listed{};  ///< set when the step's pair list (with distances) matches the current velocities
+  NeighbourSource neighbours;  ///< the grid, and a pair list where the step has one that matches the state
+};
+
+/// What an effect reads beyond its own particle, declared so that the step decides how to serve it.
+struct EffectNeeds {
+  /// Sums over the neighbours' velocities and volumes at their distances |x_ij|: the step may hand it a
+  /// pair list with distances (NeighbourSource::listed) instead of the cells.
+  bool neighbourVelocities = false;
+  /// > 0: the effect's acceleration is exactly nu sum_j V_j (v_j - v_i) lap W_visc(r_ij) (Mueller et al.
+  /// 2003 eq. 22) with this nu, so a neighbour pass that the step runs anyway may add it in place of apply()
+  /// (the sum is the same up to rounding).
+  float viscosityNu = 0.0f;
 };
 
 /// An optional effect.
@@ -47,13 +56,8 @@ class Effect {
   virtual void apply(const EffectContext& inCtx) = 0;
   /// Largest stable step this effect allows for support radius h (infinity when unconstrained).
   virtual float maxTimeStep(float) const { return 1e30f; }
-  /// A Forces-stage effect that is a Mueller-2003 viscosity term may be summed inside the pressure-force
-  /// neighbour loop instead of a pass of its own (one neighbour walk instead of two; the sum is the same
-  /// up to rounding). Returns its kinematic viscosity, or 0 if it cannot be fused.
-  virtual float fusedViscosity() const { return 0.0f; }
-  /// True for an effect that sums over EffectContext::listed when it is set (DFSPH's pair list, which
-  /// then also stores each pair's distance for it) instead of walking the cells.
-  virtual bool readsPairList() const { return false; }
+  /// What it reads (EffectNeeds); the default reads nothing beyond its own particle.
+  virtual EffectNeeds needs() const { return {}; }
 };
 
 /// One parameter of an effect, declared once for the loader, the docs and the error messages.

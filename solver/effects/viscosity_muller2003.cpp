@@ -2,9 +2,9 @@
 // applications", eq. (22): a_i += nu sum_j (m_j / rho_j) (v_j - v_i) lap W_visc(r_ij), with their
 // viscosity kernel's Laplacian 45 / (pi h^6) (h - r). Symmetric in i and j up to the volumes, so it
 // damps relative motion without creating net momentum. Stable for dt <= 0.125 h^2 / nu (explicit
-// diffusion limit, Monaghan 1992). Uses no columns of its own. The step normally fuses it into the
-// pressure-force pass (Effect::fusedViscosity, same formula in passes/sph_passes.cpp); apply() is the
-// stand-alone pass, used by tests to check the fused sum.
+// diffusion limit, Monaghan 1992). Uses no columns of its own. It declares its exact form
+// (EffectNeeds::viscosityNu), so a WCSPH step adds it inside the pressure-force pass (same formula in
+// passes/sph_passes.cpp) and DFSPH runs apply() over the divergence solve's pair list.
 #include <algorithm>
 
 #include "effects/effect.h"
@@ -19,8 +19,7 @@ class ViscosityMuller2003 final : public Effect {
   const char* type() const override { return "viscosity"; }
   EffectStage stage() const override { return EffectStage::Forces; }
   float maxTimeStep(float inH) const override { return m_nu > 0.0f ? 0.125f * inH * inH / m_nu : 1e30f; }
-  float fusedViscosity() const override { return m_nu; }
-  bool readsPairList() const override { return true; }
+  EffectNeeds needs() const override { return {.neighbourVelocities = true, .viscosityNu = m_nu}; }
 
   void apply(const EffectContext& inCtx) override {
     using F = simd::FloatW;

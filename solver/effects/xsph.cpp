@@ -18,12 +18,10 @@ class Xsph final : public Effect {
   const char* type() const override { return "xsph"; }
   EffectStage stage() const override { return EffectStage::Velocity; }
 
+  EffectNeeds needs() const override { return {.neighbourVelocities = true}; }
+
   void apply(const EffectContext& inCtx) override {
-    if (inCtx.kernel == KernelType::CubicSpline) {
-      run<simd::FloatW>(inCtx, CubicSpline(inCtx.h));
-    } else {
-      run<simd::FloatW>(inCtx, WendlandC2(inCtx.h));
-    }
+    withKernel(inCtx.kernel, inCtx.h, [&](const auto& inKernel) { run<simd::FloatW>(inCtx, inKernel); });
   }
 
  private:

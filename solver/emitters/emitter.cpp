@@ -40,7 +40,7 @@ uint32_t Emitter::emit(double inT, float inDt, const Primitive* inBody, const Co
   Vec3 c = m_desc.position, d = normalize(m_desc.direction);
   Vec3 bodyVel;
   if (inBody != nullptr) {
-    c = inBody->a + inBody->rx * m_desc.position.x + inBody->ry * m_desc.position.y + inBody->rz * m_desc.position.z;
+    c = inBody->origin + inBody->rx * m_desc.position.x + inBody->ry * m_desc.position.y + inBody->rz * m_desc.position.z;
     d = normalize(inBody->rx * d.x + inBody->ry * d.y + inBody->rz * d.z);
     bodyVel = inBody->velocityAt(c);
   }

@@ -5,13 +5,9 @@
 
 #include <cstdint>
 
-namespace sph {
+#include "sph/enums.h"
 
-/// Neighbour search variant. Exact is the default and the only correct one.
-enum class NeighborMode : uint8_t {
-  Exact,         ///< all 27 cells around the particle's cell: every particle within the radius
-  SameCellOnly,  ///< the seed's shortcut, only the particle's own cell: misses neighbours, kept to measure
-};
+namespace sph {
 
 /// Half-open range of particle indices in sorted order.
 struct ParticleRun {

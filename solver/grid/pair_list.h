@@ -21,6 +21,10 @@
 #include "simd/wide.h"
 
 namespace sph {
+class CellGrid;
+}
+
+namespace sph {
 
 /// The pairs of the particles of one pass block; a cache line of its own, since its size is written per
 /// particle while the neighbouring block fills on the other thread.
@@ -65,6 +69,19 @@ struct PairList {
 struct ListedPairs {
   const PairList* pairs = nullptr;
   const float* records = nullptr;
+};
+
+/// Particles per block of the passes over a pair list: finer than the pass blocks that build the lists
+/// (a listed pass has no per-block set-up, and the pour's 10 000 particles in 256-blocks make 40, so
+/// both threads finish together); a sub-block reads the pair block it lies in.
+inline constexpr uint32_t kListBlock = 256;
+
+/// Where a neighbour sum finds each particle's neighbours: always the cell grid; and, when the step holds
+/// a pair list with distances for the current positions and (v, V) records for the current velocities,
+/// that list (no candidate tests, no kernel on non-neighbours).
+struct NeighbourSource {
+  const CellGrid& grid;
+  ListedPairs listed{};
 };
 
 }  // namespace sph

@@ -2,6 +2,8 @@
 // and files are written to "<name>.tmp" then renamed, so a crash never leaves a half-written frame.
 #include "io/frame_writer.h"
 
+#include "probes/probes.h"
+
 #include <bit>
 #include <cerrno>
 #include <cstring>
@@ -45,22 +47,25 @@ StatsCsv::~StatsCsv() {
   if (m_file != nullptr) std::fclose(m_file);
 }
 
-Result<bool> StatsCsv::open(const std::string& inPath) {
+Result<bool> StatsCsv::open(const std::string& inPath, const std::vector<ProbeType>& inProbes) {
   m_file = std::fopen(inPath.c_str(), "w");
   if (m_file == nullptr) return Errors{inPath + ": cannot write (" + std::strerror(errno) + "); check --out"};
   std::fprintf(m_file,
                "time,particles,kinetic_energy,max_density_error,mean_density_error,max_speed,dt,steps,"
-               "surge_front,column_height,density_iterations,divergence_iterations\n");
+               "density_iterations,divergence_iterations");
+  for (ProbeType p : inProbes) std::fprintf(m_file, ",%s", probeName(p));
+  std::fputc('\n', m_file);
   return true;
 }
 
-void StatsCsv::write(const FrameStats& inS) {
+void StatsCsv::write(const FrameStats& inS, const std::vector<float>& inProbes) {
   if (m_file == nullptr) return;
-  std::fprintf(m_file, "%.6f,%u,%.9g,%.6g,%.6g,%.6g,%.6g,%llu,%.6g,%.6g,%llu,%llu\n", inS.time, inS.particles,
+  std::fprintf(m_file, "%.6f,%u,%.9g,%.6g,%.6g,%.6g,%.6g,%llu,%llu,%llu", inS.time, inS.particles,
                inS.kineticEnergy, inS.maxDensityError, inS.meanDensityError, inS.maxSpeed, inS.dt,
-               static_cast<unsigned long long>(inS.steps), inS.surgeFront, inS.columnHeight,
-               static_cast<unsigned long long>(inS.densityIterations),
+               static_cast<unsigned long long>(inS.steps), static_cast<unsigned long long>(inS.densityIterations),
                static_cast<unsigned long long>(inS.divergenceIterations));
+  for (float v : inProbes) std::fprintf(m_file, ",%.6g", v);
+  std::fputc('\n', m_file);
   std::fflush(m_file);
 }
 

@@ -4,8 +4,9 @@
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
-#include "core/result.h"
+#include "sph/result.h"
 #include "particles/particle_store.h"
 #include "sph/world.h"
 
@@ -18,8 +19,10 @@ Result<bool> writePly(const std::string& inPath, const ParticleStore& inStore);
 class StatsCsv {
  public:
   ~StatsCsv();
-  Result<bool> open(const std::string& inPath);
-  void write(const FrameStats& inS);
+  /// Creates the file with the core columns and one per probe.
+  Result<bool> open(const std::string& inPath, const std::vector<ProbeType>& inProbes);
+  /// One row: the stats and the probes' values (measureProbes), in open()'s order.
+  void write(const FrameStats& inS, const std::vector<float>& inProbes);
 
  private:
   std::FILE* m_file = nullptr;

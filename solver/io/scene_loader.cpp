@@ -1,13 +1,17 @@
 // Strict scene loader: walks the JSON with a schema written as code, collecting every error.
 #include "io/scene_loader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/limits.h"
 #include "effects/effect.h"
+#include "io/stl_loader.h"
+#include "probes/probes.h"
 
 namespace sph {
 namespace {
@@ -181,9 +185,10 @@ void readSolver(Reader& ioR, const Json& inJ, SolverDesc& ioS) {
   const int t = ioR.choice(inJ, "type", p, {"wcsph", "dfsph"}, false);
   if (t >= 0) ioS.type = static_cast<SolverType>(t);
   if (inJ.contains("gamma") && !(inJ["gamma"].is_number_integer()))
-    ioR.error(p + "/gamma", "expected an integer in [1, 7], found " + typeName(inJ["gamma"]));
+    ioR.error(p + "/gamma", "expected an integer in [" + std::to_string(kMinGamma) + ", " + std::to_string(kMaxGamma) +
+                                "], found " + typeName(inJ["gamma"]));
   else
-    ioR.number(inJ, "gamma", p, ioS.gamma, 1, 7);
+    ioR.number(inJ, "gamma", p, ioS.gamma, kMinGamma, kMaxGamma);
   ioR.number(inJ, "speed_of_sound", p, ioS.speedOfSound, 0.0, 1e4, false, "0 = automatic, 10 x the expected max speed");
   ioR.number(inJ, "cfl", p, ioS.cfl, 1e-3, 1.0);
   ioR.number(inJ, "max_time_step", p, ioS.maxTimeStep, 1e-7, 1.0);
@@ -226,8 +231,9 @@ void readBlocks(Reader& ioR, const Json& inJ, float inSpacing, std::vector<Block
     total += double(e.x / inSpacing) * double(e.y / inSpacing) * double(e.z / inSpacing);
     outB.push_back(b);
   }
-  if (total > 5e7)
-    ioR.error("/blocks", "the blocks hold about " + fmt(total) + " particles (limit 5e7); raise /fluid/spacing");
+  if (total > double(kMaxParticles))
+    ioR.error("/blocks", "the blocks hold about " + fmt(total) + " particles (limit " + fmt(double(kMaxParticles)) +
+                             "); raise /fluid/spacing");
 }
 
 void readMotion(Reader& ioR, const Json& inJ, const std::string& inPath, MotionDesc& outM) {
@@ -351,6 +357,25 @@ void readColliders(Reader& ioR, const Json& inJ, float inSpacing, const std::str
   }
 }
 
+void readProbes(Reader& ioR, const Json& inJ, std::vector<ProbeType>& outP) {
+  const std::vector<std::string_view>& names = probeNames();
+  std::string valid;
+  for (std::string_view n : names) valid += std::string(valid.empty() ? "" : ", ") + std::string(n);
+  if (!inJ.is_array()) {
+    ioR.error("/probes", "expected an array of probe names (" + valid + "), found " + typeName(inJ));
+    return;
+  }
+  for (std::size_t k = 0; k < inJ.size(); ++k) {
+    const std::string path = "/probes/" + std::to_string(k);
+    const auto found = inJ[k].is_string() ? std::find(names.begin(), names.end(), inJ[k].get<std::string>()) : names.end();
+    if (found == names.end()) {
+      ioR.error(path, "expected a probe name (" + valid + "), found " + typeName(inJ[k]));
+      continue;
+    }
+    outP.push_back(static_cast<ProbeType>(found - names.begin()));
+  }
+}
+
 void readEffects(Reader& ioR, const Json& inJ, std::vector<EffectDesc>& outE) {
   if (!inJ.is_array()) {
     ioR.error("/effects", "expected an array of effects, found " + typeName(inJ));
@@ -403,7 +428,7 @@ Result<SceneDesc> parseScene(const std::string& inText, const std::string& inFil
   }
   SceneDesc s;
   if (!r.object(root, "", {"name", "duration", "frame_rate", "gravity", "fluid", "solver", "neighbor_mode", "blocks",
-                            "colliders", "effects", "emitters", "output", "camera"}))
+                            "colliders", "effects", "emitters", "output", "camera", "probes"}))
     return r.errors;
   r.string(root, "name", "", s.name);
   r.number(root, "duration", "", s.duration, 1e-6, 1e5, true, "simulated seconds");
@@ -429,6 +454,7 @@ Result<SceneDesc> parseScene(const std::string& inText, const std::string& inFil
       r.integer(o, "every", "/output", s.output.every, 1, 1000000);
     }
   }
+  if (root.contains("probes")) readProbes(r, root["probes"], s.probes);
   if (root.contains("camera")) {
     const Json& c = root["camera"];
     if (r.object(c, "/camera", {"target", "yaw", "pitch", "distance"})) {
@@ -448,7 +474,12 @@ Result<SceneDesc> loadScene(const std::string& inPath) {
   if (!in) return Errors{inPath + ": cannot open the scene file (check the path)"};
   std::ostringstream text;
   text << in.rdbuf();
-  return parseScene(text.str(), inPath);
+  auto scene = parseScene(text.str(), inPath);
+  if (!scene) return scene;
+  std::vector<std::string> warnings;
+  if (auto meshes = loadMeshes(scene.value().colliders, warnings); !meshes) return meshes.errors();
+  scene.value().warnings = std::move(warnings);
+  return scene;
 }
 
 }  // namespace sph

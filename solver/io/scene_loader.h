@@ -5,14 +5,15 @@
 
 #include <string>
 
-#include "core/result.h"
+#include "sph/result.h"
 #include "sph/scene.h"
 
 namespace sph {
 
 /// Parses scene JSON text; inFileName only labels the messages.
 Result<SceneDesc> parseScene(const std::string& inText, const std::string& inFileName);
-/// Reads and parses a scene file.
+/// Reads and parses a scene file, then reads its mesh colliders' STL files (loadMeshes); the STL
+/// loader's warnings go to SceneDesc::warnings.
 Result<SceneDesc> loadScene(const std::string& inPath);
 
 }  // namespace sph

@@ -155,4 +155,20 @@ Result<bool> writeStlBinary(const std::string& inPath, const IndexedMesh& inMesh
   return out.good() ? Result<bool>(true) : Result<bool>(Errors{inPath + ": write failed"});
 }
 
+Result<bool> loadMeshes(std::vector<ColliderDesc>& ioColliders, std::vector<std::string>& ioWarnings) {
+  Errors errors;
+  for (ColliderDesc& c : ioColliders) {
+    if (c.type != ColliderType::Mesh || c.mesh) continue;
+    auto stl = loadStl(c.file);
+    if (!stl) {
+      errors.insert(errors.end(), stl.errors().begin(), stl.errors().end());
+      continue;
+    }
+    ioWarnings.insert(ioWarnings.end(), stl.value().warnings.begin(), stl.value().warnings.end());
+    c.mesh = std::make_shared<const IndexedMesh>(weld(stl.value().soup));
+  }
+  if (!errors.empty()) return errors;
+  return true;
+}
+
 }  // namespace sph

@@ -7,8 +7,9 @@
 
 #include <string>
 
-#include "core/result.h"
-#include "io/triangle_mesh.h"
+#include "sph/result.h"
+#include "geometry/triangle_mesh.h"
+#include "sph/scene.h"
 
 namespace sph {
 
@@ -24,6 +25,9 @@ struct StlMesh {
 Result<StlMesh> parseStl(const std::string& inBytes, const std::string& inName);
 /// Reads and parses an STL file.
 Result<StlMesh> loadStl(const std::string& inPath);
+/// Reads every mesh collider's STL (ColliderDesc::file) into ColliderDesc::mesh, welded; appends the
+/// loaders' warnings (each naming its file) to ioWarnings. Errors name the file and the reason.
+Result<bool> loadMeshes(std::vector<ColliderDesc>& ioColliders, std::vector<std::string>& ioWarnings);
 /// Writes a binary STL (for generated meshes and tests).
 Result<bool> writeStlBinary(const std::string& inPath, const IndexedMesh& inMesh);
 

@@ -16,11 +16,9 @@
 #include <numbers>
 
 #include "simd/wide.h"
+#include "sph/enums.h"
 
 namespace sph {
-
-/// Which kernel a scene uses.
-enum class KernelType : uint8_t { CubicSpline, WendlandC2 };
 
 /// Monaghan's cubic spline with support radius h.
 struct CubicSpline {
@@ -84,11 +82,18 @@ struct WendlandC2 {
   }
 };
 
+/// Calls inFn with the scene's kernel as a type (CubicSpline or WendlandC2 of support inH): the one place
+/// where the runtime choice becomes the template argument every pass is compiled for.
+template <class Fn>
+decltype(auto) withKernel(KernelType inKernel, float inH, Fn&& inFn) {
+  if (inKernel == KernelType::CubicSpline) return inFn(CubicSpline(inH));
+  return inFn(WendlandC2(inH));
+}
+
 /// W(r) of a scene's kernel, one value at a time: for set-up tables (the wall table, the lattice sum),
 /// not for the passes, which take the kernel as a type.
 inline float kernelValue(KernelType inKernel, float inH, float inR) {
-  if (inKernel == KernelType::CubicSpline) return CubicSpline(inH).w(simd::Float1(inR)).v;
-  return WendlandC2(inH).w(simd::Float1(inR)).v;
+  return withKernel(inKernel, inH, [&](const auto& inK) { return inK.w(simd::Float1(inR)).v; });
 }
 
 /// Mueller 2003 viscosity kernel Laplacian, eq. (22).

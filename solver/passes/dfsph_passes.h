@@ -157,7 +157,7 @@ inline float wallDensityChange(const FluidView& inV, uint32_t inI, float inRho0)
 /// D rho_i / Dt for every particle (B&K 2017 eq. 9), against static walls. inOut(begin, end, drho) once
 /// per block, drho[k] for particle begin + k: the caller's per-particle work then runs as one tight loop
 /// over the block, not between the particles' neighbour sums (as a per-particle callback it took a third
-/// of the listed pass, with a data-dependent branch per particle; PROFILING.md, fourteenth session).
+/// of the listed pass, with a data-dependent branch per particle).
 template <class F, class K, class Out>
 void dfsphDensityChange(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, float inRho0,
                         const FluidView& inV, const Out& inOut) {
@@ -183,10 +183,6 @@ void dfsphDensityChange(const TaskPool& inPool, const CellGrid& inGrid, const K&
   });
 }
 
-/// The listed passes cut the particles finer than the density pass that built the lists (they have no
-/// per-block set-up, and a few thousand particles in 1024-blocks leave one of two threads idle); a
-/// sub-block reads the pair block it lies in.
-inline constexpr uint32_t kListBlock = 256;
 static_assert(kPassBlock % kListBlock == 0, "a list sub-block lies in one pair block");
 
 /// Calls inFn(offset, gx, gy, gz) for each W-pair batch of particle i's pairs in inBlock: offset points at

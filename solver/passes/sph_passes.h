@@ -1,4 +1,4 @@
-// The WCSPH passes, each a SIMD kernel over fixed particle blocks (Becker & Teschner 2007; notation of
+// The WCSPH passes and the integration both solvers share, each a SIMD kernel over fixed particle blocks (Becker & Teschner 2007; notation of
 // Koschier et al. 2019):
 //
 //   computeDensity       rho_i = sum_j m_j W_ij + rho0 sum_walls Phi(d)          (tutorial eq. 8 + walls)
@@ -7,9 +7,9 @@
 //                              - rho0 (p_i/rho_i^2) sum_walls Phi'(d) n          (B&T 2007 eq. 6; walls)
 //   measureMotion        max |v|^2, |a|^2 and rho over fixed blocks, reduced in block order (for the CFL step)
 //   integrateVelocity / integratePosition   symplectic Euler: v += dt a, then x += dt v
-//   collide              keep particle centres s/2 outside solids (the rest distance of the first layer,
-//                        where the wall term matches the lattice), reflect and damp the normal velocity
 //
+// The contacts with the solids are colliders/collide.h; DFSPH uses these passes' motion, acceleration and
+// integration loops too.
 // Templates over the batch type F and kernel K; sph_passes.cpp instantiates Float1 and FloatW for both
 // kernels, so tests can check width W against width 1.
 #pragma once
@@ -55,16 +55,5 @@ Motion measureMotion(const TaskPool& inPool, const FluidView& inV);
 void setAcceleration(const TaskPool& inPool, const FluidView& ioV, Vec3 inG);
 void integrateVelocity(const TaskPool& inPool, const FluidView& ioV, float inDt);
 void integratePosition(const TaskPool& inPool, const FluidView& ioV, float inDt);
-
-/// Counts of what collide() did.
-struct CollideResult {
-  uint32_t projected = 0, nonFinite = 0;
-};
-/// Keeps every particle centre at least inRadius (the particle radius, s / 2) outside every solid; a
-/// particle that entered a solid during the step of inDt is first moved back along its path.
-/// inClearance (or null): each particle's wall clearance where the step began (the density pass's), so
-/// that a particle whose move of inDt |v| cannot have brought it within inRadius of a solid is skipped.
-CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPrims, float inRadius, float inDt,
-                      const FluidView& ioV, const float* inClearance = nullptr);
 
 }  // namespace sph

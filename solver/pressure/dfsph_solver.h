@@ -1,30 +1,27 @@
 // DfsphSolver: the two pressure solvers of Divergence-Free SPH (Bender & Koschier 2015; 2017, Algorithm 2),
-// over the same packed-neighbour SIMD passes as WCSPH (passes/dfsph_passes.h). Per step:
+// over the same packed-neighbour SIMD passes as WCSPH (passes/dfsph_passes.h). The step (step.cpp) calls:
 //
-//   densityAndFactor   rho_i, alpha_i and the neighbour count after the sort
-//   solveDivergence    Jacobi iterations on D rho / Dt = 0 until the mean dt D rho / Dt / rho0 <= eta_v
-//                      (B&K 2017 sec. 4.2); only particles with a full neighbourhood take part. At a
-//                      cap of one iteration with a warm-started density solve, its velocity pass is
-//                      left to the density solve's warm-start pass (one pass for both; see solve())
-//   solveDensity       Jacobi iterations on rho* = rho + dt D rho / Dt = rho0 until the mean compression
-//                      (rho* - rho0) / rho0 <= eta (B&K 2017 sec. 4.1), at least two iterations
+//   computeDensityAndFactor  rho_i, alpha_i and the neighbour count after the sort; builds the pair list
+//   solveDivergence          Jacobi iterations on D rho / Dt = 0 until the mean dt D rho / Dt / rho0 <= eta_v
+//                            (B&K 2017 sec. 4.2); only particles with a full neighbourhood take part
+//   solveDensity             Jacobi iterations on rho* = rho + dt D rho / Dt = rho0 until the mean compression
+//                            (rho* - rho0) / rho0 <= eta (B&K 2017 sec. 4.1), at least two iterations
 //
-// Each iteration only adds pressure where the fluid is still compressed (B&K's clamp rho* >= rho0), so an
-// iteration cannot oscillate: this is what keeps the unrelaxed Jacobi stable (with signed increments it
-// diverges on a 20-layer tank at omega = 1 and even 0.7, measured). Both solves keep their pressure per
-// particle (persistent columns, so the sort moves them) and start the next step from half of it where
-// the fluid is compressed: the warm start of B&K 2017 sec. 4.3. A scene that uses WCSPH never creates
-// this solver, so it pays neither its columns nor its passes.
+// Both solves share one Jacobi iteration (jacobi() in dfsph_solver.cpp): a density-change pass that turns
+// each particle's remaining source into a pressure increment (B&K 2017 eq. 11) and sums the error, then a
+// velocity pass that applies the increment. Each iteration only adds pressure where the fluid is still
+// compressed (B&K's clamp rho* >= rho0), so an iteration cannot oscillate: this is what keeps the
+// unrelaxed Jacobi stable (with signed increments it diverges on a 20-layer tank at omega = 1 and even
+// 0.7, measured). Both solves keep their pressure per particle (persistent columns, so the sort moves them)
+// and start the next step from half of it where the fluid is compressed: the warm start of B&K 2017
+// sec. 4.3. That pressure, and the step it was solved for, is the only state kept between calls; what the
+// divergence solve hands to the density solve of the same step travels in DivergenceOutcome.
 //
-// Tried in the fifth session and dropped: taking pressure back at a quarter of the Jacobi rate where the
-// fluid is expanded, never below zero, with a 0.85 warm start. It halved the pour's iterations, but the
-// benchmark's 1M-particle column, 158 layers deep, blew up within 21 steps, with a half warm start too
-// (PROFILING.md has the figures).
+// A scene that uses WCSPH never creates this solver, so it pays neither its columns nor its passes.
 #pragma once
 
 #include <vector>
 
-#include "colliders/collider.h"
 #include "core/parallel.h"
 #include "grid/cell_grid.h"
 #include "grid/pair_list.h"
@@ -39,6 +36,16 @@ struct SolveReport {
   int iterations = 0;   ///< Jacobi iterations (each one density-change pass and one velocity pass)
   float error = 0.0f;   ///< final mean error: compression (rho* - rho0) / rho0, or dt (D rho / Dt) / rho0
   bool measured = true; ///< error is after the last iteration (false: before it, the cap skipped the check)
+};
+
+/// What the divergence solve hands to the density solve of the same step.
+struct DivergenceOutcome {
+  SolveReport report;
+  /// > 0: the last iteration's velocity correction is not applied yet. Its pressure increment, solved for
+  /// this step [s], waits in the solver's increment column for the density solve's warm-start pass.
+  float deferredDt = 0.0f;
+  bool fluidShareCurrent = false;  ///< the fluid's share of D rho / Dt under the solve's velocities is stored
+  bool recordsCurrent = false;     ///< the pair list's (v, V) records match the velocities it left
 };
 
 /// Everything a solve reads: the step's view, grid, pool, walls and kernel.
@@ -57,22 +64,30 @@ class DfsphSolver {
 
   /// rho_i (with walls, into the density column), alpha_i, the neighbour counts and the wall gradients.
   void computeDensityAndFactor(const DfsphContext& inCtx, ParticleStore& ioStore);
-  /// Makes the velocity field divergence-free; inDt is the step the positions last moved by.
-  SolveReport solveDivergence(const DfsphContext& inCtx, ParticleStore& ioStore, float inDt);
-  /// Corrects the predicted velocities so that the density after a step of inDt is rho0; writes the
-  /// pressure column (p = P rho^2) for output.
-  SolveReport solveDensity(const DfsphContext& inCtx, ParticleStore& ioStore, float inDt);
-  /// Makes the density pass also store each pair's distance (for effects that read the pair list).
+  /// Makes the velocity field divergence-free; inDt is the step the positions last moved by. With
+  /// inDeferLast, the last iteration's velocity pass is left to solveDensity (DivergenceOutcome).
+  DivergenceOutcome solveDivergence(const DfsphContext& inCtx, ParticleStore& ioStore, float inDt, bool inDeferLast);
+  /// Corrects the predicted velocities so that the density after a step of inDt is rho0, applying first
+  /// what the divergence solve of this step deferred; writes the pressure column (p = P rho^2) for output.
+  SolveReport solveDensity(const DfsphContext& inCtx, ParticleStore& ioStore, float inDt, const DivergenceOutcome& inDiv);
+  /// Makes the density pass also store each pair's distance (for neighbour sums with radial weights).
   void listDistances(bool inOn) { m_pairs.distances = inOn; }
-  /// The pair list and the (v, V) records as the last solve left them, if the list has distances and
-  /// no density pass has run since; empty otherwise. Valid until the velocities change.
-  ListedPairs listedAfterSolve() const {
-    return m_recordsCurrent && m_pairs.distances ? ListedPairs{&m_pairs, m_vxyz.data()} : ListedPairs{};
-  }
+  /// The pair list with the (v, V) records of the last solve; valid while those velocities stand and no
+  /// density pass has run since (DivergenceOutcome::recordsCurrent says so).
+  ListedPairs listedPairs() const { return m_pairs.distances ? ListedPairs{&m_pairs, m_vxyz.data()} : ListedPairs{}; }
 
  private:
   template <class K>
-  SolveReport solve(const DfsphContext& inCtx, ParticleStore& ioStore, const K& inKernel, float inDt, bool inDivergence);
+  class Passes;
+  template <class K>
+  DivergenceOutcome divergence(const DfsphContext& inCtx, ParticleStore& ioStore, const K& inKernel, float inDt,
+                               bool inDeferLast);
+  template <class K>
+  SolveReport density(const DfsphContext& inCtx, ParticleStore& ioStore, const K& inKernel, float inDt,
+                      const DivergenceOutcome& inDiv);
+  template <bool kDivergence, class P>
+  SolveReport jacobi(const P& inPasses, ParticleStore& ioStore, float inDt, float* ioPressure, bool inDeferLast);
+  bool copyRecords(const DfsphContext& inCtx);
 
   SolverDesc m_desc;
   float m_minNeighbours = 0.0f;
@@ -83,10 +98,6 @@ class DfsphSolver {
   std::vector<float> m_pressure;             // this solve's P, reused across steps
   std::vector<float> m_index;                // float(4 i), the pair list's offset column (PairBlock::j)
   std::vector<float> m_vxyz;                 // (vx, vy, vz, V) records, for the listed passes
-  bool m_recordsCurrent = false;             // m_vxyz holds the velocities the last solve left
-  bool m_fluidDrhoCurrent = false;           // m_fluidDrho is this step's, from its divergence solve
-  float m_pendingDt = 0.0f;                  // > 0: the divergence solve's increment, still in m_delta, waits
-                                             // for the density solve's warm-start velocity pass (solved for this dt)
   PairList m_pairs;                          // the density pass's pairs, for both solves of the step
   float m_gradRadius = 0.0f, m_maxGrad = 0.0f;  // the largest |grad W| for this kernel and support radius
   KernelType m_gradKernel = KernelType::CubicSpline;

@@ -4,18 +4,17 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "grid/neighbor_runs.h"
-#include "kernels/sph_kernels.h"
+#include "sph/enums.h"
 #include "sph/math.h"
 
 namespace sph {
 
-/// Pressure solver.
-enum class SolverType : uint8_t { Wcsph, Dfsph };
+struct IndexedMesh;
 
 /// Fluid material and discretisation.
 struct FluidDesc {
@@ -56,9 +55,6 @@ struct BlockDesc {
   bool clearOfWalls = false;  ///< skip lattice points closer than s/2 to a collider (or inside one)
 };
 
-/// Collider kinds.
-enum class ColliderType : uint8_t { Plane, Sphere, OpenBox, Mesh };
-
 /// A kinematic rotation about a pivot: the angle follows keyframes (time [s], angle [deg]), linear in
 /// between, held before the first and after the last. Applied after the collider's own rotation.
 struct MotionDesc {
@@ -92,6 +88,8 @@ struct ColliderDesc {
   Vec3 min, max;            ///< open box: inner corners (the top face, z = max.z, is open)
   float thickness = 0.05f;  ///< open box wall thickness; mesh: shell thickness of an open (not watertight) mesh
   std::string file;         ///< mesh: STL path (the loader resolves it against the scene file's folder)
+  std::shared_ptr<const IndexedMesh> mesh;  ///< mesh: the STL's triangles, welded, unscaled; loadScene
+                                            ///< (or loadMeshes, io/stl_loader.h) reads them from `file`
   float scale = 1.0f;       ///< mesh: uniform scale applied to the STL's coordinates
   Vec3 position;            ///< mesh: where its local origin goes
   Vec3 rotationAxis{0, 0, 1};  ///< mesh: rotation axis
@@ -152,6 +150,8 @@ struct SceneDesc {
   std::vector<EmitterDesc> emitters;
   OutputDesc output;
   CameraDesc camera;
+  std::vector<ProbeType> probes;  ///< measurements stats.csv adds as columns, in this order
+  std::vector<std::string> warnings;  ///< what loading found worth telling (each names its file)
 };
 
 }  // namespace sph

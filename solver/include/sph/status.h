@@ -2,6 +2,7 @@
 // and Box2D's b2Profile). The step always completes; flags say what was adjusted, counters say how often.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 namespace sph {
@@ -11,7 +12,7 @@ enum StepFlags : uint32_t {
   kStepOk = 0,
   kDtCapped = 1u << 0,        ///< the requested max_time_step exceeded the stable step and was reduced
   kDtBelowMinimum = 1u << 1,  ///< stability asked for less than min_time_step: held at the minimum
-  kNonFinite = 1u << 2,       ///< a NaN/inf was found in positions or velocities (particles reset to rest)
+  kNonFinite = 1u << 2,       ///< a NaN/inf was found in positions or velocities (counted in nonFinite, left as is)
   kPenetration = 1u << 3,     ///< particles were projected out of colliders this step
   kSolverNotConverged = 1u << 4,  ///< a DFSPH solve stopped at max_iterations above its tolerance
 };
@@ -29,10 +30,41 @@ struct StepStatus {
   float divergenceError = 0.0f;   ///< mean dt (D rho / Dt) / rho0 when the divergence solve stopped
 };
 
-/// Wall-clock milliseconds per stage, accumulated until reset.
+/// Wall-clock milliseconds per stage, accumulated until reset. The fields are the stages of step.cpp under
+/// the same names; kStages gives each one's printed name, in step order, for every program that shows them.
 struct StageTimes {
-  double sort = 0, density = 0, divergence = 0, pressure = 0, forces = 0, effects = 0, integrate = 0, collide = 0, total = 0;
+  double poseBodies = 0;       ///< moving colliders take their pose for the step
+  double sort = 0;             ///< sort by cell
+  double density = 0;          ///< density (DFSPH: with its factor and the pair list)
+  double pressure = 0;         ///< WCSPH: the equation of state
+  double divergenceSolve = 0;  ///< DFSPH: the divergence solve
+  double forces = 0;           ///< gravity, WCSPH's pressure force, every force effect
+  double timeStep = 0;         ///< the CFL step
+  double velocityEffects = 0;  ///< velocity effects (e.g. XSPH), after v += dt a
+  double densitySolve = 0;     ///< DFSPH: the density solve
+  double integrate = 0;        ///< v += dt a and x += dt v
+  double collide = 0;          ///< contacts and continuous collision with the solids
+  double emit = 0;             ///< emitters add the fluid that left them during the step
+  double total = 0;            ///< the whole step, every stage above
   uint64_t steps = 0;
+
+  struct Stage {
+    const char* name;
+    double StageTimes::*field;
+  };
+  /// Every stage's printed name and field, in step order.
+  static constexpr std::array<Stage, 12> kStages{{{"pose bodies", &StageTimes::poseBodies},
+                                                  {"sort", &StageTimes::sort},
+                                                  {"density", &StageTimes::density},
+                                                  {"pressure", &StageTimes::pressure},
+                                                  {"divergence solve", &StageTimes::divergenceSolve},
+                                                  {"forces", &StageTimes::forces},
+                                                  {"time step", &StageTimes::timeStep},
+                                                  {"velocity effects", &StageTimes::velocityEffects},
+                                                  {"density solve", &StageTimes::densitySolve},
+                                                  {"integrate", &StageTimes::integrate},
+                                                  {"collide", &StageTimes::collide},
+                                                  {"emit", &StageTimes::emit}}};
 };
 
 }  // namespace sph

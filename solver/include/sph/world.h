@@ -6,24 +6,27 @@
 //     world.value()->advanceTo(world.value()->time() + 1.0 / scene.frameRate);
 //
 // step() is the stage sequence in step.cpp; advanceTo() takes adaptive substeps to land exactly on a
-// frame time.
+// frame time. This header names the library's internal types only by declaration: a program that reads
+// the particles or the colliders includes their headers (particles/particle_store.h,
+// colliders/collider.h); the state itself lives in World::Impl (world_impl.h).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
-#include "colliders/collider.h"
-#include "core/parallel.h"
-#include "core/result.h"
-#include "effects/effect.h"
-#include "emitters/emitter.h"
-#include "grid/cell_grid.h"
-#include "particles/particle_store.h"
-#include "pressure/dfsph_solver.h"
+#include "sph/result.h"
 #include "sph/scene.h"
 #include "sph/status.h"
 
 namespace sph {
+
+class CellGrid;
+class Effect;
+class Emitter;
+class ParticleStore;
+class TaskPool;
+struct Primitive;
 
 /// Statistics of the current state (one CSV row per frame).
 struct FrameStats {
@@ -35,8 +38,6 @@ struct FrameStats {
   float maxSpeed = 0;             ///< [m/s]
   float dt = 0;                   ///< last step [s]
   uint64_t steps = 0;
-  float surgeFront = 0;           ///< max x of the fluid minus the first block's min x [m]
-  float columnHeight = 0;         ///< max z near the first block's min-x wall minus its min z [m]
   uint64_t densityIterations = 0, divergenceIterations = 0;  ///< DFSPH iterations since creation
   uint64_t emitted = 0;           ///< particles the emitters have added since creation
 };
@@ -53,59 +54,34 @@ class World {
   /// Steps until time() == inTime (the last substep is shortened to land on it). Flags are OR-ed.
   StepStatus advanceTo(double inTime);
 
-  double time() const { return m_time; }
-  uint64_t steps() const { return m_steps; }
-  const SceneDesc& scene() const { return m_scene; }
-  const ParticleStore& particles() const { return m_store; }
+  double time() const;
+  uint64_t steps() const;
+  const SceneDesc& scene() const;
+  const ParticleStore& particles() const;
   /// Mutable access for tests and tools that set up states by hand.
-  ParticleStore& particles() { return m_store; }
-  const TaskPool& pool() const { return m_pool; }
-  const CellGrid& grid() const { return m_grid; }
-  const std::vector<Primitive>& primitives() const { return m_prims; }
-  const std::vector<Emitter>& emitters() const { return m_emitters; }
+  ParticleStore& particles();
+  const TaskPool& pool() const;
+  const CellGrid& grid() const;
+  const std::vector<Primitive>& primitives() const;
+  const std::vector<Emitter>& emitters() const;
   /// Effects created from the scene, in run order.
-  const std::vector<std::unique_ptr<Effect>>& effects() const { return m_effects; }
+  const std::vector<std::unique_ptr<Effect>>& effects() const;
   /// Accumulated stage times since creation or resetStageTimes().
-  const StageTimes& stageTimes() const { return m_times; }
-  void resetStageTimes() { m_times = StageTimes{}; }
-  /// Support radius h [m], particle spacing and the speed of sound in use.
-  float supportRadius() const { return m_h; }
-  float speedOfSound() const { return m_cs; }
+  const StageTimes& stageTimes() const;
+  void resetStageTimes();
+  /// Support radius h [m] and the speed of sound in use [m/s].
+  float supportRadius() const;
+  float speedOfSound() const;
   /// Statistics of the current state.
   FrameStats stats() const;
   /// A hash of positions and velocities in id order (determinism checks).
   uint64_t stateHash() const;
 
- private:
-  World(const SceneDesc& inScene, int inThreads);
-  StepStatus stepWcsph(float inMaxDt);
-  StepStatus stepDfsph(float inMaxDt);
-  void sortByCell();
-  void computeDensityPass();
-  void computeForcesPass();
-  void applyNonPressureForces();
-  float chooseTimeStep(float inMaxDt, StepStatus& ioStatus);
-  void collidePass(float inDt, StepStatus& ioStatus);
-  void poseBodies(double inT);
-  void emitPass(float inDt);
+  class Impl;
 
-  SceneDesc m_scene;
-  TaskPool m_pool;
-  ParticleStore m_store;
-  CellGrid m_grid;
-  std::vector<Primitive> m_prims;
-  WallKernelTable m_wallTable;
-  std::vector<std::unique_ptr<Effect>> m_effects;
-  std::unique_ptr<DfsphSolver> m_dfsph;  ///< only for DFSPH scenes
-  std::vector<Emitter> m_emitters;
-  uint32_t m_nextId = 0;
-  ColumnId m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz;
-  ColumnId m_clearance;  // wall clearance at the density pass, for collide's skip (scratch, per step)
-  float m_h = 0, m_cs = 0, m_tait = 0, m_lastDt = 0;
-  double m_time = 0;
-  uint64_t m_steps = 0;
-  uint64_t m_densityIterations = 0, m_divergenceIterations = 0;
-  StageTimes m_times;
+ private:
+  explicit World(std::unique_ptr<Impl> inImpl);
+  std::unique_ptr<Impl> m_impl;
 };
 
 }  // namespace sph

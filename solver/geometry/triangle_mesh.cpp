@@ -1,5 +1,5 @@
 // Welding (hash map on exact coordinates), smooth normals, watertightness.
-#include "io/triangle_mesh.h"
+#include "geometry/triangle_mesh.h"
 
 #include <algorithm>
 #include <cstring>

@@ -1,0 +1,53 @@
+// The command-line flags that teapour, teapour_view and teapour_render share, each defined once with
+// CLI11 (its checks give every bad value a message naming the flag, and --help comes from these
+// definitions), and the one way the three programs turn a parse error into exit status 2.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+
+namespace sph::cli {
+
+/// Exit status of a program given bad input (a flag, a scene, a file).
+inline constexpr int kBadInput = 2;
+
+/// What every program reads from its command line.
+struct CommonOptions {
+  std::string scene;       ///< the scene file
+  int threads = 0;         ///< worker threads, 0 = every hardware thread
+  double duration = -1.0;  ///< simulated seconds overriding the scene's (<= 0: the scene's)
+};
+
+inline void addScene(CLI::App& ioApp, CommonOptions& ioOptions) {
+  ioApp.add_option("scene", ioOptions.scene, "the scene file (JSON; scenes/FORMAT.md)")->required();
+}
+
+inline void addThreads(CLI::App& ioApp, CommonOptions& ioOptions) {
+  ioApp.add_option("--threads", ioOptions.threads, "worker threads, 0 = all hardware threads")
+      ->check(CLI::Range(0, 1024))
+      ->default_val(0);
+}
+
+inline void addDuration(CLI::App& ioApp, CommonOptions& ioOptions) {
+  ioApp.add_option("--duration", ioOptions.duration, "simulated seconds, overriding the scene's duration")
+      ->check(CLI::Range(1e-3, 1e5));
+}
+
+/// Parses argv; returns -1 to go on, else the status to exit with (0 after --help, kBadInput after an
+/// error, whose message names the flag and points to --help).
+inline int parse(CLI::App& ioApp, int inArgc, char** inArgv) {
+  try {
+    ioApp.parse(inArgc, inArgv);
+  } catch (const CLI::CallForHelp& e) {
+    return ioApp.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return ioApp.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "%s: %s (see %s --help)\n", ioApp.get_name().c_str(), e.what(), ioApp.get_name().c_str());
+    return kBadInput;
+  }
+  return -1;
+}
+
+}  // namespace sph::cli
