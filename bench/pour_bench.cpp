@@ -5,10 +5,18 @@
 // variant pair_lists:0 runs DFSPH's iterations by walking the cells, for the before/after.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <string>
 #include <chrono>
 #include <cmath>
 
 #include "io/scene_loader.h"
+#include "colliders/collider.h"
+#include "core/parallel.h"
+#include "effects/effect.h"
+#include "emitters/emitter.h"
+#include "grid/cell_grid.h"
+#include "particles/particle_store.h"
 #include "sph/world.h"
 
 namespace sph::bench {
@@ -57,10 +65,12 @@ void BM_Pour(benchmark::State& ioState) {
   ioState.counters["divergence_iters"] = divergenceIterations / steps;
   ioState.counters["dt_ms"] = 1e3 * simulated / steps;
   ioState.counters["step_ms"] = t.total / steps;
-  ioState.counters["density_ms"] = t.density / steps;
-  ioState.counters["divergence_ms"] = t.divergence / steps;
-  ioState.counters["pressure_ms"] = t.pressure / steps;
-  ioState.counters["collide_ms"] = t.collide / steps;
+  // One counter per stage, named as StageTimes::kStages names them ("density solve" -> density_solve_ms).
+  for (const StageTimes::Stage& s : StageTimes::kStages) {
+    std::string name = s.name;
+    std::replace(name.begin(), name.end(), ' ', '_');
+    ioState.counters[name + "_ms"] = t.*s.field / steps;
+  }
 }
 
 BENCHMARK(BM_Pour)->Arg(1)->Arg(0)->ArgName("pair_lists")->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();

@@ -1,5 +1,5 @@
 // WCSPH and DFSPH step benchmarks: one whole step at N = 10k, 100k, 1M on 1 and 2 threads, with the per-stage split
-// (sort, density, pressure, forces, effects, integrate, collide) as counters in ms per step, the step
+// (StageTimes::kStages, one counter each) in ms per step, the step
 // size, wall time per simulated time and DFSPH's iteration counts; and the cost
 // of optional effects, including "none" (an unlisted effect costs nothing: same time, fewer bytes).
 //
@@ -8,8 +8,17 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <string>
+
+#include <algorithm>
 #include <cmath>
 
+#include "colliders/collider.h"
+#include "core/parallel.h"
+#include "effects/effect.h"
+#include "emitters/emitter.h"
+#include "grid/cell_grid.h"
+#include "particles/particle_store.h"
 #include "sph/world.h"
 
 namespace sph::bench {
@@ -66,14 +75,12 @@ void runStep(benchmark::State& ioState, std::vector<EffectDesc> inEffects,
   ioState.counters["wall_per_sim"] = simulated > 0 ? 1e-3 * t.total / simulated : 0.0;
   ioState.counters["density_iters"] = densityIt / steps;
   ioState.counters["divergence_iters"] = divergenceIt / steps;
-  ioState.counters["sort_ms"] = t.sort / steps;
-  ioState.counters["divergence_ms"] = t.divergence / steps;
-  ioState.counters["density_ms"] = t.density / steps;
-  ioState.counters["pressure_ms"] = t.pressure / steps;
-  ioState.counters["forces_ms"] = t.forces / steps;
-  ioState.counters["effects_ms"] = t.effects / steps;
-  ioState.counters["integrate_ms"] = t.integrate / steps;
-  ioState.counters["collide_ms"] = t.collide / steps;
+  // One counter per stage, named as StageTimes::kStages names them ("density solve" -> density_solve_ms).
+  for (const StageTimes::Stage& s : StageTimes::kStages) {
+    std::string name = s.name;
+    std::replace(name.begin(), name.end(), ' ', '_');
+    ioState.counters[name + "_ms"] = t.*s.field / steps;
+  }
   ioState.counters["store_MiB"] = double(w.particles().bytes()) / (1024.0 * 1024.0);
 }
 

@@ -34,13 +34,13 @@ gtest_discover_tests(sph_tests TEST_FILTER "*Slow*" TEST_SUFFIX ".slow" PROPERTI
 
 # The command-line runner: help, bad flags and bad scenes give clear messages and exit status 2.
 add_test(NAME cli.help COMMAND teapour --help)
-set_tests_properties(cli.help PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "usage:")
+set_tests_properties(cli.help PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "Usage:")
 add_test(NAME cli.unknown_option COMMAND teapour run ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --fast)
 set_tests_properties(cli.unknown_option PROPERTIES LABELS fast WILL_FAIL TRUE)
 add_test(NAME cli.unknown_option_message COMMAND teapour run ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --fast)
-set_tests_properties(cli.unknown_option_message PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "unknown option '--fast'")
+set_tests_properties(cli.unknown_option_message PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "not expected: --fast")
 add_test(NAME cli.bad_threads COMMAND teapour run ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --threads -3)
-set_tests_properties(cli.bad_threads PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "--threads needs an integer")
+set_tests_properties(cli.bad_threads PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "--threads: Value -3 not in range 0 to 1024")
 add_test(NAME cli.check_bad_scene COMMAND teapour check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_many.json)
 set_tests_properties(cli.check_bad_scene PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "bad_many.json: /solver/cfl")
 add_test(NAME cli.check_good_scene COMMAND teapour check ${PROJECT_SOURCE_DIR}/scenes/dam_break.json)
@@ -48,7 +48,7 @@ set_tests_properties(cli.check_good_scene PROPERTIES LABELS fast PASS_REGULAR_EX
 # A short real run: writes frames and the CSV, exits 0.
 add_test(NAME cli.run_short COMMAND teapour run ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_tank.json
          --duration 0.05 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_run)
-set_tests_properties(cli.run_short PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "ms per step: sort")
+set_tests_properties(cli.run_short PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "ms per step:  pose bodies [0-9.]+  sort")
 
 # GL tests: real rendering on Mesa, headless EGL and a GLFW window under Xvfb (tools/test.sh runs ctest
 # under xvfb-run; without a display the window test fails, it never skips).
@@ -69,9 +69,9 @@ if(SPH_BUILD_RENDER)
            --look spheres --duration 0.1 --fps 10 --width 160 --height 120 --no-mp4 --out ${CMAKE_CURRENT_BINARY_DIR}/gl_sphere_frames)
   set_tests_properties(gl.render_spheres_frames PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "GL errors: 0")
   add_test(NAME gl.render_bad_quality COMMAND teapour_render ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --quality ultra)
-  set_tests_properties(gl.render_bad_quality PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "--quality needs offline or realtime")
+  set_tests_properties(gl.render_bad_quality PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "--quality: ultra not in {offline,realtime}")
   add_test(NAME gl.render_bad_option COMMAND teapour_render ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --width 3)
-  set_tests_properties(gl.render_bad_option PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "--width needs an integer from 16 to 8192")
+  set_tests_properties(gl.render_bad_option PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "--width: Value 3 not in range 16 to 8192")
 endif()
 
 # A mesh collider whose STL is missing: the run stops before simulating and names the resolved path.

@@ -7,6 +7,11 @@
 
 #include <random>
 
+#include "colliders/collider.h"
+#include "core/parallel.h"
+#include "emitters/emitter.h"
+#include "grid/cell_grid.h"
+#include "particles/particle_store.h"
 #include "sph/world.h"
 #include "test_scenes.h"
 

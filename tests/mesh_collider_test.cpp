@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "colliders/collide.h"
 #include "colliders/collider.h"
 #include "colliders/mesh_sdf.h"
 #include "core/parallel.h"
@@ -37,6 +38,7 @@ TEST(MeshSdf, ClosedCubeIsSignedWithOutwardNormals) {
   MeshSdf::Params p;
   p.cellSize = 0.02f;
   p.band = 0.3f;
+  p.normalReach = (2.0f / 3.0f) * p.band;
   p.shell = false;
   auto sdf = MeshSdf::build(cube, p);
   ASSERT_TRUE(sdf.ok()) << sdf.message();
@@ -80,6 +82,7 @@ TEST(MeshSdf, ClosedPartsAreInsideByWindingNumber) {
   MeshSdf::Params p;
   p.cellSize = 0.02f;
   p.band = 0.2f;
+  p.normalReach = (2.0f / 3.0f) * p.band;
   p.shell = false;
   auto sdf = MeshSdf::build(pair, p);
   ASSERT_TRUE(sdf.ok()) << sdf.message();
@@ -127,6 +130,7 @@ TEST(MeshSdf, OpenMeshIsAShellOfItsThickness) {
   MeshSdf::Params p;
   p.cellSize = 0.02f;
   p.band = 0.3f;
+  p.normalReach = (2.0f / 3.0f) * p.band;
   p.thickness = 0.1f;
   auto sdf = MeshSdf::build(open, p);
   ASSERT_TRUE(sdf.ok()) << sdf.message();
@@ -145,6 +149,7 @@ TEST(MeshSdf, RefusesAGridThatIsFarTooLarge) {
   MeshSdf::Params p;
   p.cellSize = 1e-4f;
   p.band = 1e-3f;
+  p.normalReach = (2.0f / 3.0f) * p.band;
   auto sdf = MeshSdf::build(cube, p);
   ASSERT_FALSE(sdf.ok());
   EXPECT_NE(sdf.message().find("too large"), std::string::npos) << sdf.message();
@@ -188,6 +193,7 @@ TEST(Tableware, OpenPotLetsTeaFromTheBodyIntoTheSpout) {
   MeshSdf::Params params;
   params.cellSize = 0.001f;
   params.band = 0.004f;
+  params.normalReach = (2.0f / 3.0f) * params.band;
   params.thickness = 0.0f;  // the surface itself: the distance is to the nearest triangle
   const IndexedMesh closed = loadMesh(SPH_SCENES_DIR "/meshes/teapot.stl");
   const IndexedMesh open = loadMesh(SPH_SCENES_DIR "/meshes/teapot_open.stl");
@@ -219,6 +225,8 @@ SceneDesc teaInTheCup(Vec3 inLo, Vec3 inHi) {
   cup.thickness = 0.0025f;
   scene.colliders.push_back(cup);
   scene.colliders.push_back(test::ground(0.0f));
+  std::vector<std::string> warnings;
+  EXPECT_TRUE(loadMeshes(scene.colliders, warnings).ok());
   scene.effects.push_back({"viscosity", {{"nu", 1e-4f}}});
   return scene;
 }
@@ -289,12 +297,15 @@ TEST(MeshSdf, FallsNoFasterThanItsBoundFromOutside) {
   colliders[0].thickness = 0.0025f;
   colliders[1].file = SPH_SCENES_DIR "/meshes/teapot.stl";
   colliders[1].thickness = 0.002f;
+  std::vector<std::string> warnings;
+  ASSERT_TRUE(loadMeshes(colliders, warnings).ok());
   auto prims = buildPrimitives(colliders, s, h);
   ASSERT_TRUE(prims.ok()) << prims.message();
   const IndexedMesh cube = loadMesh(SPH_TEST_DATA_DIR "/stl/good_cube_binary.stl");
   MeshSdf::Params cubeParams;
   cubeParams.cellSize = 0.02f;
   cubeParams.band = 0.6f;
+  cubeParams.normalReach = (2.0f / 3.0f) * cubeParams.band;
   cubeParams.shell = false;
   auto cubeSdf = MeshSdf::build(cube, cubeParams);
   ASSERT_TRUE(cubeSdf.ok());
@@ -338,6 +349,8 @@ TEST(MeshSdf, NearSampleIsExactWithinReachAndABoundBeyond) {
   colliders[0].type = ColliderType::Mesh;
   colliders[0].file = SPH_SCENES_DIR "/meshes/teacup.stl";
   colliders[0].thickness = 0.0025f;
+  std::vector<std::string> warnings;
+  ASSERT_TRUE(loadMeshes(colliders, warnings).ok());
   auto prims = buildPrimitives(colliders, s, h);
   ASSERT_TRUE(prims.ok()) << prims.message();
   const MeshSdf& f = *prims.value()[0].mesh;
@@ -380,6 +393,8 @@ TEST(MeshCollider, CollideSkipsOnlyParticlesItWouldLeaveAlone) {
   colliders[2].file = SPH_SCENES_DIR "/meshes/teapot.stl";
   colliders[2].thickness = 0.002f;
   colliders[2].position = {-0.115f, 0.0f, 0.075f};
+  std::vector<std::string> warnings;
+  ASSERT_TRUE(loadMeshes(colliders, warnings).ok());
   auto prims = buildPrimitives(colliders, s, h);
   ASSERT_TRUE(prims.ok()) << prims.message();
   const WallKernelTable table(KernelType::CubicSpline, h, s);

@@ -8,6 +8,12 @@
 #include <cmath>
 #include <memory>
 
+#include "colliders/collider.h"
+#include "core/parallel.h"
+#include "effects/effect.h"
+#include "emitters/emitter.h"
+#include "grid/cell_grid.h"
+#include "particles/particle_store.h"
 #include "sph/world.h"
 #include "test_scenes.h"
 

@@ -10,6 +10,7 @@
 
 #include <glm/glm.hpp>
 
+#include "io/stl_loader.h"
 #include "capture/frame_capture.h"
 #include "scene/scene_renderer.h"
 #include "test_scenes.h"
@@ -35,6 +36,8 @@ SceneDesc cupScene(float inDepth) {
   cup.file = std::string(SPH_SCENES_DIR) + "/meshes/teacup.stl";
   cup.thickness = s;
   scene.colliders.push_back(cup);
+  std::vector<std::string> warnings;
+  EXPECT_TRUE(loadMeshes(scene.colliders, warnings).ok());
   return scene;
 }
 

@@ -8,6 +8,11 @@
 
 #include "effects/effect.h"
 #include "passes/sph_passes.h"
+#include "colliders/collider.h"
+#include "core/parallel.h"
+#include "emitters/emitter.h"
+#include "grid/cell_grid.h"
+#include "particles/particle_store.h"
 #include "sph/world.h"
 #include "physics_checks.h"
 
@@ -86,7 +91,7 @@ TEST(Wcsph, DensityAndForcePassesAtWidthWEqualWidth1) {
   computePressureAcc<simd::FloatW>(w->pool(), grid, k, walls, scene.gravity, 0.0f, v);
   auto visc = createEffect({"viscosity", {{"nu", 0.01f}}}, s, "test");
   ASSERT_TRUE(visc.ok());
-  visc.value()->apply(EffectContext{w->pool(), grid, v, KernelType::CubicSpline, w->supportRadius(), 0.0f});
+  visc.value()->apply(EffectContext{w->pool(), v, KernelType::CubicSpline, w->supportRadius(), 0.0f, NeighbourSource{grid}});
   for (uint32_t i = 0; i < v.n; ++i) {
     ASSERT_NEAR(v.az[i], azFused[i], 1e-4f * maxAz) << i;
     ASSERT_NEAR(v.ax[i], axFused[i], 1e-4f * maxAz) << i;

@@ -4,8 +4,10 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace sph::cli {
 
@@ -32,6 +34,18 @@ inline void addThreads(CLI::App& ioApp, CommonOptions& ioOptions) {
 inline void addDuration(CLI::App& ioApp, CommonOptions& ioOptions) {
   ioApp.add_option("--duration", ioOptions.duration, "simulated seconds, overriding the scene's duration")
       ->check(CLI::Range(1e-3, 1e5));
+}
+
+/// A flag whose value is one of inNames; ioIndex gets its position in inNames.
+inline CLI::Option* addChoice(CLI::App& ioApp, const std::string& inFlag, int& ioIndex,
+                              const std::vector<std::string>& inNames, const std::string& inHelp) {
+  return ioApp
+      .add_option_function<std::string>(
+          inFlag, [&ioIndex, inNames](const std::string& inValue) {
+            ioIndex = int(std::find(inNames.begin(), inNames.end(), inValue) - inNames.begin());
+          },
+          inHelp)
+      ->check(CLI::IsMember(inNames));
 }
 
 /// Parses argv; returns -1 to go on, else the status to exit with (0 after --help, kBadInput after an

@@ -1,158 +1,101 @@
 // teapour_render: a scene rendered offscreen (EGL, no display needed) to numbered PNG frames at a chosen
-// resolution and frame rate, and to an MP4 when ffmpeg is installed.
-//
-//   teapour_render <scene.json> [--out DIR] [--width W] [--height H] [--fps F] [--duration S]
-//                  [--look tea|spheres] [--quality offline|realtime] [--mode impostor|icosphere]
-//                  [--colour speed|density|pressure] [--threads N] [--no-mp4] [--no-text] [--mesh FILE.stl ...]
+// resolution and frame rate, and to an MP4 when ffmpeg is installed. `teapour_render --help` lists the
+// flags (CLI11, tools/cli_options.h).
 #include <malloc.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <string>
 #include <vector>
 
 #include "capture/frame_capture.h"
+#include "cli_options.h"
 #include "io/scene_loader.h"
+#include "particles/particle_store.h"
 #include "scene/scene_renderer.h"
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: teapour_render <scene.json> [--out DIR] [--width W] [--height H] [--fps F] [--duration S]\n"
-    "                      [--look tea|spheres] [--quality offline|realtime] [--mode impostor|icosphere]\n"
-    "                      [--colour speed|density|pressure] [--threads N] [--no-mp4] [--no-text]\n"
-    "                      [--mesh FILE.stl ...]\n"
-    "Renders the scene headless (EGL) to DIR/frame_NNNNN.png (default out/<name>_frames) and DIR/<name>.mp4\n"
-    "when ffmpeg is on the PATH. Defaults: 1280x720, the scene's frame rate, the realistic tea look at the\n"
-    "offline preset (2x2 supersampling, 6 filter iterations, 2048 shadow map). --look spheres is the\n"
-    "debugging view: impostors (or icospheres) coloured by speed, density or pressure. --no-text leaves\n"
-    "out the time and particle count in the corner.\n"
-    "--mesh draws an STL model (binary or ASCII) in the scene, with smooth normals where vertices weld.\n";
+struct Options {
+  sph::cli::CommonOptions common;
+  std::string out;
+  int width = 1280, height = 720;
+  double fps = -1;
+  bool noMp4 = false, noText = false;
+  std::vector<std::string> meshes;
+  int look = 1, quality = 0, mode = 0, colour = 0;  // indices into the choices below
+};
 
 int fail(const std::string& inMsg) {
   std::fprintf(stderr, "teapour_render: %s\n", inMsg.c_str());
-  return 2;
+  return sph::cli::kBadInput;
 }
 
-bool number(const char* inS, double inLo, double inHi, double& outV) {
-  char* end = nullptr;
-  outV = std::strtod(inS, &end);
-  return end != inS && *end == '\0' && std::isfinite(outV) && outV >= inLo && outV <= inHi;
+void addOptions(CLI::App& ioApp, Options& ioO) {
+  sph::cli::addScene(ioApp, ioO.common);
+  ioApp.add_option("--out", ioO.out, "frame folder (default out/<scene name>_frames)");
+  ioApp.add_option("--width", ioO.width, "image width in pixels")->check(CLI::Range(16, 8192));
+  ioApp.add_option("--height", ioO.height, "image height in pixels")->check(CLI::Range(16, 8192));
+  ioApp.add_option("--fps", ioO.fps, "frames per simulated second (default the scene's)")->check(CLI::Range(0.1, 1000.0));
+  sph::cli::addDuration(ioApp, ioO.common);
+  sph::cli::addThreads(ioApp, ioO.common);
+  sph::cli::addChoice(ioApp, "--look", ioO.look, {"spheres", "tea"},
+                      "tea (the realistic look, default) or spheres (the debugging view)");
+  sph::cli::addChoice(ioApp, "--quality", ioO.quality, {"offline", "realtime"},
+                      "the tea look's preset: offline (2x2 supersampling, 6 filter iterations, default) or realtime");
+  sph::cli::addChoice(ioApp, "--mode", ioO.mode, {"impostor", "icosphere"}, "how the spheres view draws particles");
+  sph::cli::addChoice(ioApp, "--colour,--color", ioO.colour, {"speed", "density", "pressure"}, "the spheres view's colouring");
+  ioApp.add_flag("--no-mp4", ioO.noMp4, "PNG frames only");
+  ioApp.add_flag("--no-text", ioO.noText, "leave out the time and particle count in the corner");
+  ioApp.add_option("--mesh", ioO.meshes, "draw an STL model (binary or ASCII) in the scene; repeatable");
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  // glibc's heap trimming makes Mesa's llvmpipe several times slower on large draws; keep freed memory.
-  mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
-  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
-    std::fputs(kUsage, argc < 2 ? stderr : stdout);
-    return argc < 2 ? 2 : 0;
-  }
-  std::string outDir;
-  int width = 1280, height = 720, threads = 0;
-  double fps = -1, duration = -1;
-  bool mp4 = true, overlay = true;
-  std::vector<std::string> meshes;
+sph::gl::ViewOptions viewOf(const Options& inO) {
   sph::gl::ViewOptions view;
-  view.look = sph::gl::Look::Tea;
-  view.quality = sph::gl::qualityPreset("offline").value();
-  for (int a = 2; a < argc; ++a) {
-    const std::string arg = argv[a];
-    const char* v = a + 1 < argc ? argv[a + 1] : nullptr;
-    double x = 0;
-    auto need = [&](const char* inWhat) { return fail(arg + " needs " + inWhat + (v ? std::string(", found '") + v + "'" : "")); };
-    if (arg == "--out") {
-      if (!v) return need("a folder");
-      outDir = v, ++a;
-    } else if (arg == "--width" || arg == "--height") {
-      if (!v || !number(v, 16, 8192, x) || x != std::floor(x)) return need("an integer from 16 to 8192");
-      (arg == "--width" ? width : height) = int(x), ++a;
-    } else if (arg == "--fps") {
-      if (!v || !number(v, 0.1, 1000, x)) return need("frames per second in [0.1, 1000]");
-      fps = x, ++a;
-    } else if (arg == "--duration") {
-      if (!v || !number(v, 1e-3, 1e5, x)) return need("seconds in [0.001, 1e5]");
-      duration = x, ++a;
-    } else if (arg == "--threads") {
-      if (!v || !number(v, 0, 1024, x) || x != std::floor(x)) return need("an integer from 0 to 1024");
-      threads = int(x), ++a;
-    } else if (arg == "--look") {
-      if (v && !std::strcmp(v, "tea")) view.look = sph::gl::Look::Tea;
-      else if (v && !std::strcmp(v, "spheres")) view.look = sph::gl::Look::Spheres;
-      else return need("tea or spheres");
-      ++a;
-    } else if (arg == "--quality") {
-      auto q = sph::gl::qualityPreset(v ? v : "");
-      if (!v || !q) return need("offline or realtime");
-      view.quality = q.value(), ++a;
-    } else if (arg == "--mode") {
-      if (v && !std::strcmp(v, "impostor")) view.mode = sph::gl::SphereMode::Impostor;
-      else if (v && !std::strcmp(v, "icosphere")) view.mode = sph::gl::SphereMode::Icosphere;
-      else return need("impostor or icosphere");
-      ++a;
-    } else if (arg == "--colour" || arg == "--color") {
-      if (v && !std::strcmp(v, "speed")) view.colour = sph::gl::ColourBy::Speed;
-      else if (v && !std::strcmp(v, "density")) view.colour = sph::gl::ColourBy::Density;
-      else if (v && !std::strcmp(v, "pressure")) view.colour = sph::gl::ColourBy::Pressure;
-      else return need("speed, density or pressure");
-      ++a;
-    } else if (arg == "--no-text") {
-      overlay = false;
-    } else if (arg == "--no-mp4") {
-      mp4 = false;
-    } else if (arg == "--mesh") {
-      if (!v) return need("an STL file");
-      meshes.push_back(v), ++a;
-    } else {
-      return fail("unknown option '" + arg + "' (see teapour_render --help)");
-    }
-  }
-  auto scene = sph::loadScene(argv[1]);
-  if (!scene) {
-    std::fputs(scene.message().c_str(), stderr);
-    return 2;
-  }
-  if (duration > 0) scene.value().duration = float(duration);
-  if (fps > 0) scene.value().frameRate = float(fps);
-  auto world = sph::World::create(scene.value(), threads);
-  if (!world) {
-    std::fputs(world.message().c_str(), stderr);
-    return 2;
-  }
+  view.look = static_cast<sph::gl::Look>(inO.look);
+  view.quality = sph::gl::qualityPreset(inO.quality == 0 ? "offline" : "realtime").value();
+  view.mode = static_cast<sph::gl::SphereMode>(inO.mode);
+  view.colour = static_cast<sph::gl::ColourBy>(inO.colour);
+  return view;
+}
+
+/// Renders every frame of the world's scene; returns the exit status.
+int renderFrames(sph::World& ioWorld, const Options& inO, const sph::gl::ViewOptions& inView) {
+  const int width = inO.width, height = inO.height;
+  const bool mp4 = !inO.noMp4, overlay = !inO.noText;
+  std::string outDir = inO.out;
+  const sph::gl::ViewOptions& view = inView;
   auto ctx = sph::gl::Context::createHeadless(width, height, false);
   if (!ctx) {
     std::fputs(ctx.message().c_str(), stderr);
     return 1;
   }
-  auto renderer = sph::gl::SceneRenderer::create(*world.value());
+  auto renderer = sph::gl::SceneRenderer::create(ioWorld);
   if (!renderer) {
     std::fputs(renderer.message().c_str(), stderr);
     return 1;
   }
-  for (const std::string& m : meshes)
+  for (const std::string& m : inO.meshes)
     if (auto added = renderer.value()->addStl(m); !added) return fail(added.message());
-  const sph::SceneDesc& s = world.value()->scene();
+  const sph::SceneDesc& s = ioWorld.scene();
   if (outDir.empty()) outDir = "out/" + s.name + "_frames";
   const std::string mp4Path = mp4 && sph::gl::haveFfmpeg() ? outDir + "/" + s.name + ".mp4" : "";
   sph::gl::FrameCapture capture;
   if (auto ok = capture.open(outDir, width, height, s.frameRate, mp4Path); !ok) return fail(ok.message());
-  std::printf("%s: %u particles, %dx%d, %s\n", s.name.c_str(), world.value()->particles().size(), width, height,
+  std::printf("%s: %u particles, %dx%d, %s\n", s.name.c_str(), ioWorld.particles().size(), width, height,
               ctx.value()->description().c_str());
   const int frames = std::max(1, int(std::lround(s.duration * s.frameRate)));
   const sph::gl::OrbitCamera camera = renderer.value()->defaultCamera();
   const auto start = std::chrono::steady_clock::now();
   double renderMs = 0;
   for (int f = 0; f <= frames; ++f) {
-    if (f > 0) world.value()->advanceTo(double(f) / s.frameRate);
-    renderer.value()->updatePoses(world.value()->primitives());
+    if (f > 0) ioWorld.advanceTo(double(f) / s.frameRate);
+    renderer.value()->updatePoses(ioWorld.primitives());
     const auto r0 = std::chrono::steady_clock::now();
     char text[128];
-    std::snprintf(text, sizeof text, "t = %.2f s   %u particles", world.value()->time(), world.value()->particles().size());
-    renderer.value()->render(*ctx.value(), camera, world.value()->particles(), 0.5f * s.fluid.spacing, view,
+    std::snprintf(text, sizeof text, "t = %.2f s   %u particles", ioWorld.time(), ioWorld.particles().size());
+    renderer.value()->render(*ctx.value(), camera, ioWorld.particles(), 0.5f * s.fluid.spacing, view,
                              overlay ? text : "");
     const sph::gl::Image img = sph::gl::readFramebuffer(ctx.value()->framebuffer(), width, height);
     renderMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - r0).count();
@@ -169,4 +112,31 @@ int main(int argc, char** argv) {
   const std::string mp4Note = !mp4 ? " (MP4 off: --no-mp4)" : mp4Path.empty() ? " (ffmpeg not found: no MP4)" : " and " + mp4Path;
   std::printf("output: %s/frame_*.png%s\n", outDir.c_str(), mp4Note.c_str());
   return errors == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // glibc's heap trimming makes Mesa's llvmpipe several times slower on large draws; keep freed memory.
+  mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
+  CLI::App app{"teapour_render: renders a scene headless (EGL) to DIR/frame_NNNNN.png and DIR/<name>.mp4 when\n"
+               "ffmpeg is on the PATH. exit status: 0 done, 1 GL trouble, 2 bad input",
+               "teapour_render"};
+  Options o;
+  addOptions(app, o);
+  if (const int status = sph::cli::parse(app, argc, argv); status >= 0) return status;
+  auto scene = sph::loadScene(o.common.scene);
+  if (!scene) {
+    std::fputs(scene.message().c_str(), stderr);
+    return sph::cli::kBadInput;
+  }
+  for (const std::string& w : scene.value().warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  if (o.common.duration > 0) scene.value().duration = float(o.common.duration);
+  if (o.fps > 0) scene.value().frameRate = float(o.fps);
+  auto world = sph::World::create(scene.value(), o.common.threads);
+  if (!world) {
+    std::fputs(world.message().c_str(), stderr);
+    return sph::cli::kBadInput;
+  }
+  return renderFrames(*world.value(), o, viewOf(o));
 }

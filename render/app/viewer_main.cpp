@@ -1,7 +1,8 @@
 // teapour_view: the real-time viewer. The simulation runs on its own thread (with its own TaskPool of
 // workers), decoupled from drawing: the GL thread hands it a free ring region, the simulation writes its
 // particles straight into it after a frame's steps, and the GL thread draws the newest filled region. A
-// slow frame never stalls the solver and a slow step never stalls drawing.
+// slow frame never stalls the solver and a slow step never stalls drawing. `teapour_view --help` lists
+// the flags (CLI11, tools/cli_options.h).
 //
 //   mouse: left drag orbit, right drag (or shift + left) pan, wheel zoom
 //   keys:  space pause/run, N single frame, R reset, T tea/spheres, Q realtime/offline quality,
@@ -12,13 +13,15 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <mutex>
 #include <thread>
 
 #include "capture/frame_capture.h"
+#include "cli_options.h"
 #include "io/scene_loader.h"
+#include "particles/particle_store.h"
+#include "core/parallel.h"
 #include "scene/scene_renderer.h"
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -95,119 +98,60 @@ struct Input {
   double lastX = 0, lastY = 0;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
-  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
-    std::fputs("usage: teapour_view <scene.json> [--threads N] [--look tea|spheres] [--quality realtime|offline]\n"
-               "                   [--debug] [--quit-after SECONDS [--screenshot PNG]]\n"
-               "mouse: left drag orbit, right drag or shift+left pan, wheel zoom\n"
-               "keys: space pause, N single frame, R reset, T tea/spheres, Q quality, M sphere mode, C colouring,\n"
-               "      S screenshot, Esc quit\n",
-               argc < 2 ? stderr : stdout);
-    return argc < 2 ? 2 : 0;
-  }
-  int threads = 0;
+struct ViewerOptions {
+  sph::cli::CommonOptions common;
+  int look = 1, quality = 0;  // indices into the choices of addOptions
   bool debug = false;
-  double quitAfter = -1;
-  std::string finalShot;
-  sph::gl::Look look = sph::gl::Look::Tea;
-  sph::gl::Quality quality = sph::gl::qualityPreset("realtime").value();
-  for (int a = 2; a < argc; ++a) {
-    if (!std::strcmp(argv[a], "--look") && a + 1 < argc) {
-      const std::string v = argv[++a];
-      if (v != "tea" && v != "spheres") {
-        std::fprintf(stderr, "teapour_view: --look needs tea or spheres, found '%s'\n", v.c_str());
-        return 2;
-      }
-      look = v == "tea" ? sph::gl::Look::Tea : sph::gl::Look::Spheres;
-    } else if (!std::strcmp(argv[a], "--quality") && a + 1 < argc) {
-      auto q = sph::gl::qualityPreset(argv[++a]);
-      if (!q) {
-        std::fprintf(stderr, "teapour_view: --quality: %s\n", q.message().c_str());
-        return 2;
-      }
-      quality = q.value();
-    } else if (!std::strcmp(argv[a], "--threads") && a + 1 < argc) {
-      threads = std::atoi(argv[++a]);
-    } else if (!std::strcmp(argv[a], "--debug")) {
-      debug = true;
-    } else if (!std::strcmp(argv[a], "--quit-after") && a + 1 < argc) {
-      quitAfter = std::atof(argv[++a]);  // wall seconds; for scripted runs and tests
-    } else if (!std::strcmp(argv[a], "--screenshot") && a + 1 < argc) {
-      finalShot = argv[++a];
-    } else {
-      std::fprintf(stderr,
-                   "teapour_view: unknown option '%s' (valid: --threads N, --look tea|spheres, --quality realtime|offline,\n"
-                   "  --debug, --quit-after S, --screenshot PNG)\n",
-                   argv[a]);
-      return 2;
-    }
-  }
-  auto scene = sph::loadScene(argv[1]);
-  if (!scene) {
-    std::fputs(scene.message().c_str(), stderr);
-    return 2;
-  }
-  auto probe = sph::World::create(scene.value(), 1);  // validates the scene once, for the camera and colliders
-  if (!probe) {
-    std::fputs(probe.message().c_str(), stderr);
-    return 2;
-  }
-  auto ctx = sph::gl::Context::createWindow(1280, 720, ("teapour - " + scene.value().name).c_str(), debug);
-  if (!ctx) {
-    std::fputs(ctx.message().c_str(), stderr);
-    return 1;
-  }
-  auto renderer = sph::gl::SceneRenderer::create(*probe.value());
-  if (!renderer) {
-    std::fputs(renderer.message().c_str(), stderr);
-    return 1;
-  }
-  const uint32_t count = probe.value()->particles().size();
-  probe.value().reset();
+  double quitAfter = -1;  // wall seconds; for scripted runs and tests
+  std::string screenshot;
+};
 
-  Shared shared;
-  sph::gl::OrbitCamera camera = renderer.value()->defaultCamera();
-  sph::gl::ViewOptions view;
-  view.look = look;
-  view.quality = quality;
-  Input input{&camera, &shared, &view};
-  GLFWwindow* win = ctx.value()->window();
-  glfwSetWindowUserPointer(win, &input);
-  glfwSetScrollCallback(win, [](GLFWwindow* w, double, double dy) {
+void addOptions(CLI::App& ioApp, ViewerOptions& ioO) {
+  sph::cli::addScene(ioApp, ioO.common);
+  sph::cli::addThreads(ioApp, ioO.common);
+  sph::cli::addChoice(ioApp, "--look", ioO.look, {"spheres", "tea"}, "tea (default) or spheres");
+  sph::cli::addChoice(ioApp, "--quality", ioO.quality, {"realtime", "offline"}, "the tea look's preset (default realtime)");
+  ioApp.add_flag("--debug", ioO.debug, "a GL debug context (KHR_debug messages)");
+  ioApp.add_option("--quit-after", ioO.quitAfter, "close after this many wall seconds")->check(CLI::Range(1e-3, 1e6));
+  ioApp.add_option("--screenshot", ioO.screenshot, "with --quit-after: the last frame as this PNG");
+  ioApp.footer("mouse: left drag orbit, right drag or shift+left pan, wheel zoom\n"
+               "keys: space pause, N single frame, R reset, T tea/spheres, Q quality, M sphere mode, C colouring,\n"
+               "      S screenshot, Esc quit");
+}
+
+void onKey(GLFWwindow* inWin, int inKey, int, int inAction, int) {
+  if (inAction != GLFW_PRESS) return;
+  Input& in = *static_cast<Input*>(glfwGetWindowUserPointer(inWin));
+  std::lock_guard lock(in.shared->mutex);
+  switch (inKey) {
+    case GLFW_KEY_SPACE: in.shared->paused = !in.shared->paused; break;
+    case GLFW_KEY_N: in.shared->paused = true, in.shared->stepOnce = true; break;
+    case GLFW_KEY_R: in.shared->reset = true; break;
+    case GLFW_KEY_T: in.view->look = in.view->look == sph::gl::Look::Tea ? sph::gl::Look::Spheres : sph::gl::Look::Tea; break;
+    case GLFW_KEY_Q:
+      in.view->quality = sph::gl::qualityPreset(in.view->quality.name == "realtime" ? "offline" : "realtime").value();
+      break;
+    case GLFW_KEY_M:
+      in.view->mode = in.view->mode == sph::gl::SphereMode::Impostor ? sph::gl::SphereMode::Icosphere : sph::gl::SphereMode::Impostor;
+      break;
+    case GLFW_KEY_C:
+      in.shared->colour = static_cast<sph::gl::ColourBy>((int(in.shared->colour) + 1) % 3);
+      in.view->colour = in.shared->colour;
+      break;
+    case GLFW_KEY_S: in.screenshot = true; break;
+    case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(inWin, GLFW_TRUE); break;
+    default: break;
+  }
+  in.shared->wake.notify_all();
+}
+
+void installInput(GLFWwindow* ioWin, Input& ioInput) {
+  glfwSetWindowUserPointer(ioWin, &ioInput);
+  glfwSetScrollCallback(ioWin, [](GLFWwindow* w, double, double dy) {
     static_cast<Input*>(glfwGetWindowUserPointer(w))->camera->zoom(float(dy));
   });
-  glfwSetKeyCallback(win, [](GLFWwindow* w, int key, int, int action, int) {
-    if (action != GLFW_PRESS) return;
-    Input& in = *static_cast<Input*>(glfwGetWindowUserPointer(w));
-    std::lock_guard lock(in.shared->mutex);
-    switch (key) {
-      case GLFW_KEY_SPACE: in.shared->paused = !in.shared->paused; break;
-      case GLFW_KEY_N: in.shared->paused = true, in.shared->stepOnce = true; break;
-      case GLFW_KEY_R: in.shared->reset = true; break;
-      case GLFW_KEY_T:
-        in.view->look = in.view->look == sph::gl::Look::Tea ? sph::gl::Look::Spheres : sph::gl::Look::Tea;
-        break;
-      case GLFW_KEY_Q:
-        in.view->quality = sph::gl::qualityPreset(in.view->quality.name == "realtime" ? "offline" : "realtime").value();
-        break;
-      case GLFW_KEY_M:
-        in.view->mode = in.view->mode == sph::gl::SphereMode::Impostor ? sph::gl::SphereMode::Icosphere
-                                                                        : sph::gl::SphereMode::Impostor;
-        break;
-      case GLFW_KEY_C:
-        in.shared->colour = static_cast<sph::gl::ColourBy>((int(in.shared->colour) + 1) % 3);
-        in.view->colour = in.shared->colour;
-        break;
-      case GLFW_KEY_S: in.screenshot = true; break;
-      case GLFW_KEY_ESCAPE: glfwSetWindowShouldClose(w, GLFW_TRUE); break;
-      default: break;
-    }
-    in.shared->wake.notify_all();
-  });
-  glfwSetCursorPosCallback(win, [](GLFWwindow* w, double x, double y) {
+  glfwSetKeyCallback(ioWin, onKey);
+  glfwSetCursorPosCallback(ioWin, [](GLFWwindow* w, double x, double y) {
     Input& in = *static_cast<Input*>(glfwGetWindowUserPointer(w));
     const float dx = float(x - in.lastX), dy = float(y - in.lastY);
     in.lastX = x, in.lastY = y;
@@ -219,93 +163,153 @@ int main(int argc, char** argv) {
       in.camera->orbit(dx, dy);
     }
   });
+}
 
-  std::thread sim(simulate, scene.value(), threads, std::ref(shared));
-  sph::gl::MappedRing::Region drawn;
-  uint32_t drawnCount = 0;
-  glm::vec2 drawnRange{0, 1};
+/// The GL thread's side of the ring hand-off: what is on screen, and how big an offer must be.
+struct Drawn {
+  sph::gl::MappedRing::Region region;
+  uint32_t count = 0;
+  glm::vec2 range{0, 1};
+};
+
+/// Takes the newest filled region, releases a returned one, and offers the simulation a free region when
+/// it has none (acquire waits for the region's fence: the GPU is done with it before it is written).
+void exchangeRegions(sph::gl::SceneRenderer& ioRenderer, Shared& ioShared, uint32_t inInitialCount, Drawn& ioDrawn) {
+  bool offer = false;
+  uint32_t want = inInitialCount;
+  {
+    std::lock_guard lock(ioShared.mutex);
+    if (ioShared.filled.index >= 0) {
+      ioDrawn = {ioShared.filled, ioShared.filledCount, ioShared.filledRange};
+      ioShared.filled = {};
+    }
+    offer = ioShared.offered.index < 0;
+    // A quarter extra, so an emitting scene's next frames still fit.
+    want = std::max(inInitialCount, ioShared.liveCount + ioShared.liveCount / 4);
+    if (ioShared.returned.index >= 0) {
+      ioRenderer.spheres().ring().release(ioShared.returned);
+      ioShared.returned = {};
+    }
+  }
+  if (!offer) return;
+  // A scene that emits outgrows the ring; the grown ring replaces the old one (and what was on screen).
+  const std::size_t generation = ioRenderer.spheres().ringGeneration();
+  sph::gl::MappedRing::Region r = ioRenderer.spheres().acquire(want);
+  if (ioRenderer.spheres().ringGeneration() != generation) {
+    ioDrawn = {};
+    std::lock_guard lock(ioShared.mutex);
+    ioShared.filled = {};
+  }
+  if (r.index == ioDrawn.region.index && ioDrawn.region.index >= 0) {
+    // Never hand out the region on screen; skip it (it comes round again next frame).
+    ioRenderer.spheres().ring().release(r);
+  } else {
+    std::lock_guard lock(ioShared.mutex);
+    ioShared.offered = r;
+    ioShared.wake.notify_all();
+  }
+}
+
+std::string readout(const Shared& inShared, const sph::gl::ViewOptions& inView, double inFps, uint32_t inCount) {
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "%.0f fps   sim %.2f ms/step   %u particles   sim/wall %.2f   t = %.2f s%s\n"
+                "[space] pause [N] step [R] reset [T] %s [Q] %s [M] %s [C] colour: %s [S] screenshot",
+                inFps, inShared.stepMs, inCount, inShared.simPerWall, inShared.simTime, inShared.paused ? "  PAUSED" : "",
+                inView.look == sph::gl::Look::Tea ? "tea" : "spheres", inView.quality.name.c_str(),
+                inView.mode == sph::gl::SphereMode::Impostor ? "impostors" : "icospheres",
+                inView.colour == sph::gl::ColourBy::Speed     ? "speed"
+                : inView.colour == sph::gl::ColourBy::Density ? "density"
+                                                              : "pressure");
+  return text;
+}
+
+bool saveScreenshot(const std::string& inPath, const sph::gl::Context& inCtx) {
+  auto ok = sph::gl::writePng(inPath, sph::gl::readFramebuffer(0, inCtx.width(), inCtx.height()));
+  std::printf("%s\n", ok ? inPath.c_str() : ok.message().c_str());
+  return bool(ok);
+}
+
+/// The GL thread's loop until the window closes; the simulation runs on its own thread meanwhile.
+void drawLoop(sph::gl::Context& ioCtx, sph::gl::SceneRenderer& ioRenderer, Input& ioInput, const ViewerOptions& inO,
+              float inRadius, uint32_t inInitialCount) {
+  Shared& shared = *ioInput.shared;
+  GLFWwindow* win = ioCtx.window();
+  Drawn drawn;
   int frames = 0, shots = 0;
   double fps = 0;
   auto fpsStart = Clock::now();
   const auto runStart = Clock::now();
   while (!glfwWindowShouldClose(win)) {
     glfwPollEvents();
-    ctx.value()->updateSize();
+    ioCtx.updateSize();
+    exchangeRegions(ioRenderer, shared, inInitialCount, drawn);
+    std::string text;
     {
       std::lock_guard lock(shared.mutex);
-      if (shared.filled.index >= 0) {
-        drawn = shared.filled, drawnCount = shared.filledCount, drawnRange = shared.filledRange;
-        shared.filled = {};
-      }
+      if (!shared.poses.empty()) ioRenderer.updatePoses(shared.poses);
+      text = readout(shared, *ioInput.view, fps, drawn.count);
     }
-    bool offer = false;
-    uint32_t want = count;
-    {
-      std::lock_guard lock(shared.mutex);
-      offer = shared.offered.index < 0;
-      // A quarter extra, so an emitting scene's next frames still fit.
-      want = std::max(count, shared.liveCount + shared.liveCount / 4);
-      if (shared.returned.index >= 0) {
-        renderer.value()->spheres().ring().release(shared.returned);
-        shared.returned = {};
-      }
-    }
-    if (offer) {
-      // Acquire waits for the region's fence: the GPU is done with it before the simulation may write it.
-      // A scene that emits outgrows the ring; the grown ring replaces the old one (and what was on screen).
-      const std::size_t generation = renderer.value()->spheres().ringGeneration();
-      sph::gl::MappedRing::Region r = renderer.value()->spheres().acquire(want);
-      if (renderer.value()->spheres().ringGeneration() != generation) {
-        drawn = {}, drawnCount = 0;
-        std::lock_guard lock(shared.mutex);
-        shared.filled = {};
-      }
-      if (r.index == drawn.index && drawn.index >= 0) {
-        // Never hand out the region on screen; skip it (it comes round again next frame).
-        renderer.value()->spheres().ring().release(r);
-      } else {
-        std::lock_guard lock(shared.mutex);
-        shared.offered = r;
-        shared.wake.notify_all();
-      }
-    }
-    char text[256];
-    {
-      std::lock_guard lock(shared.mutex);
-      if (!shared.poses.empty()) renderer.value()->updatePoses(shared.poses);
-      std::snprintf(text, sizeof text,
-                    "%.0f fps   sim %.2f ms/step   %u particles   sim/wall %.2f   t = %.2f s%s\n"
-                    "[space] pause [N] step [R] reset [T] %s [Q] %s [M] %s [C] colour: %s [S] screenshot",
-                    fps, shared.stepMs, drawnCount, shared.simPerWall, shared.simTime, shared.paused ? "  PAUSED" : "",
-                    view.look == sph::gl::Look::Tea ? "tea" : "spheres", view.quality.name.c_str(),
-                    view.mode == sph::gl::SphereMode::Impostor ? "impostors" : "icospheres",
-                    view.colour == sph::gl::ColourBy::Speed ? "speed" : view.colour == sph::gl::ColourBy::Density ? "density" : "pressure");
-    }
-    if (drawn.index >= 0) {
-      renderer.value()->renderRegion(*ctx.value(), camera, drawn, drawnCount, drawnRange, 0.5f * scene.value().fluid.spacing,
-                                     view, text);
-    }
-    if (input.screenshot) {
-      input.screenshot = false;
+    if (drawn.region.index >= 0)
+      ioRenderer.renderRegion(ioCtx, *ioInput.camera, drawn.region, drawn.count, drawn.range, inRadius, *ioInput.view, text);
+    if (ioInput.screenshot) {
+      ioInput.screenshot = false;
       std::filesystem::create_directories("out/screenshots");
       char name[64];
       std::snprintf(name, sizeof name, "out/screenshots/view_%03d.png", shots++);
-      auto ok = sph::gl::writePng(name, sph::gl::readFramebuffer(0, ctx.value()->width(), ctx.value()->height()));
-      std::printf("%s\n", ok ? name : ok.message().c_str());
+      saveScreenshot(name, ioCtx);
     }
-    const bool last = quitAfter > 0 && std::chrono::duration<double>(Clock::now() - runStart).count() > quitAfter;
-    if (last) {
-      if (!finalShot.empty()) {
-        auto ok = sph::gl::writePng(finalShot, sph::gl::readFramebuffer(0, ctx.value()->width(), ctx.value()->height()));
-        std::printf("%s\n", ok ? finalShot.c_str() : ok.message().c_str());
-      }
+    if (inO.quitAfter > 0 && std::chrono::duration<double>(Clock::now() - runStart).count() > inO.quitAfter) {
+      if (!inO.screenshot.empty()) saveScreenshot(inO.screenshot, ioCtx);
       glfwSetWindowShouldClose(win, GLFW_TRUE);
     }
-    ctx.value()->present();
+    ioCtx.present();
     ++frames;
     const double dt = std::chrono::duration<double>(Clock::now() - fpsStart).count();
     if (dt > 0.5) fps = frames / dt, frames = 0, fpsStart = Clock::now();
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
+  CLI::App app{"teapour_view: the real-time viewer. exit status: 0 done, 1 GL trouble, 2 bad input", "teapour_view"};
+  ViewerOptions o;
+  addOptions(app, o);
+  if (const int status = sph::cli::parse(app, argc, argv); status >= 0) return status;
+  auto scene = sph::loadScene(o.common.scene);
+  if (!scene) {
+    std::fputs(scene.message().c_str(), stderr);
+    return sph::cli::kBadInput;
+  }
+  for (const std::string& w : scene.value().warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  auto probe = sph::World::create(scene.value(), 1);  // validates the scene once, for the camera and colliders
+  if (!probe) {
+    std::fputs(probe.message().c_str(), stderr);
+    return sph::cli::kBadInput;
+  }
+  auto ctx = sph::gl::Context::createWindow(1280, 720, ("teapour - " + scene.value().name).c_str(), o.debug);
+  if (!ctx) {
+    std::fputs(ctx.message().c_str(), stderr);
+    return 1;
+  }
+  auto renderer = sph::gl::SceneRenderer::create(*probe.value());
+  if (!renderer) {
+    std::fputs(renderer.message().c_str(), stderr);
+    return 1;
+  }
+  const uint32_t count = probe.value()->particles().size();
+  probe.value().reset();
+  Shared shared;
+  sph::gl::OrbitCamera camera = renderer.value()->defaultCamera();
+  sph::gl::ViewOptions view;
+  view.look = static_cast<sph::gl::Look>(o.look);
+  view.quality = sph::gl::qualityPreset(o.quality == 0 ? "realtime" : "offline").value();
+  Input input{&camera, &shared, &view};
+  installInput(ctx.value()->window(), input);
+  std::thread sim(simulate, scene.value(), o.common.threads, std::ref(shared));
+  drawLoop(*ctx.value(), *renderer.value(), input, o, 0.5f * scene.value().fluid.spacing, count);
   {
     std::lock_guard lock(shared.mutex);
     shared.quit = true;

@@ -12,6 +12,12 @@
 #include "scene/realistic_renderer.h"
 #include "scene/text_overlay.h"
 #include "spheres/sphere_renderer.h"
+#include "colliders/collider.h"
+#include "core/parallel.h"
+#include "effects/effect.h"
+#include "emitters/emitter.h"
+#include "grid/cell_grid.h"
+#include "particles/particle_store.h"
 #include "sph/world.h"
 
 namespace sph::gl {

@@ -232,7 +232,7 @@ void readBlocks(Reader& ioR, const Json& inJ, float inSpacing, std::vector<Block
     outB.push_back(b);
   }
   if (total > double(kMaxParticles))
-    ioR.error("/blocks", "the blocks hold about " + fmt(total) + " particles (limit " + fmt(double(kMaxParticles)) +
+    ioR.error("/blocks", "the blocks hold about " + fmt(total) + " particles (limit " + std::to_string(kMaxParticles) +
                              "); raise /fluid/spacing");
 }
 
