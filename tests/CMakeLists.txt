@@ -78,3 +78,16 @@ endif()
 add_test(NAME cli.missing_mesh COMMAND teapour run ${CMAKE_CURRENT_SOURCE_DIR}/data/mesh_missing_file.json --quiet
          --out ${CMAKE_CURRENT_BINARY_DIR}/cli_missing_mesh)
 set_tests_properties(cli.missing_mesh PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "does_not_exist.stl: cannot open the STL file")
+
+# Include boundaries (tools/check_includes.py): the tree has no crossing, and the check catches each kind
+# in a fixture tree of deliberately wrong includes (tests/data/include_boundaries/).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME tools.include_boundaries COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/check_includes.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools.include_boundaries PROPERTIES LABELS fast)
+add_test(NAME tools.include_boundaries_caught COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/check_includes.py
+         --expect ${CMAKE_CURRENT_SOURCE_DIR}/data/include_boundaries
+         "effects/reaches_in.cpp:2: #include \"passes/dfsph_passes.h\": effects/ must not"
+         "colliders/reads_files.cpp:2: #include \"io/stl_loader.h\": colliders/ must not depend on io/"
+         "include/sph/leaks.h:5: #include \"core/parallel.h\": a public header"
+         "solver/draws.cpp:2: #include \"scene/scene_renderer.h\": not a file of solver/")
+set_tests_properties(tools.include_boundaries_caught PROPERTIES LABELS fast)

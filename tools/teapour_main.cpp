@@ -50,8 +50,10 @@ void printSummary(const sph::World& inWorld, double inWall) {
   const double perStep = t.steps ? 1.0 / double(t.steps) : 0.0;
   std::printf("simulated %.3f s in %.2f s wall (%.3f sim-s per wall-s), %llu steps, mean dt %.3g s\n", inWorld.time(),
               inWall, inWorld.time() / inWall, static_cast<unsigned long long>(t.steps), inWorld.time() * perStep);
+  // Every stage the scene's solver ran, in step order (a WCSPH step has no solves, a DFSPH step no EOS).
   std::printf("ms per step:");
-  for (const sph::StageTimes::Stage& s : sph::StageTimes::kStages) std::printf("  %s %.3f", s.name, t.*s.field * perStep);
+  for (const sph::StageTimes::Stage& s : sph::StageTimes::kStages)
+    if (t.*s.field > 0.0) std::printf("  %s %.3f", s.name, t.*s.field * perStep);
   std::printf("  total %.3f\n", t.total * perStep);
 }
 

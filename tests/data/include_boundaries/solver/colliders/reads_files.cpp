@@ -1,0 +1,2 @@
+// Fixture: a collider that reads files.
+#include "io/stl_loader.h"

@@ -1,0 +1,2 @@
+// Fixture: the library reaching up into the renderer.
+#include "scene/scene_renderer.h"

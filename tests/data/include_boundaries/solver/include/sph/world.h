@@ -1,0 +1,2 @@
+// Fixture: the public header above may include.
+#pragma once

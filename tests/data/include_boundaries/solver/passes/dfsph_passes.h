@@ -1,0 +1,2 @@
+// Fixture: the DFSPH passes the effect above must not include.
+#pragma once
