@@ -19,7 +19,7 @@ option(SPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SPH_BUILD_BENCH "Build the Google Benchmark binaries" ON)
 # The OpenGL renderer, viewer and headless frame writer (GLFW, EGL, glad); off for a solver-only build.
 option(SPH_BUILD_RENDER "Build render/ (OpenGL 4.5 viewer and headless frames)" ON)
-# Command-line tools (the headless runner, scene checker); the main job needs them.
+# Command-line tools (the headless runner, scene checker); the main demo needs them.
 option(SPH_BUILD_TOOLS "Build the command-line tools" ON)
 # Per-stage timers in the step (a few clock reads per step); off removes even those.
 option(SPH_PROFILE "Time each solver stage (StageTimes)" ON)

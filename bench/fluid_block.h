@@ -11,10 +11,10 @@
 namespace sph::bench {
 
 /// Fills the store with about inN particles (the next cube n^3 >= inN is trimmed to inN exactly).
-inline void makeFluidBlock(ParticleStore& ioStore, uint32_t inN, float inSpacing, uint32_t inSeed = 1) {
+inline void makeFluidBlock(ParticleStore& ioStore, uint32_t inN, float inSpacing, uint32_t inRandomSeed = 1) {
   const uint32_t side = static_cast<uint32_t>(std::ceil(std::cbrt(static_cast<double>(inN))));
   ioStore.resize(inN);
-  std::mt19937 rng(inSeed);
+  std::mt19937 rng(inRandomSeed);
   std::uniform_real_distribution<float> jitter(-0.05f * inSpacing, 0.05f * inSpacing);
   float* x = ioStore.floats(ParticleStore::kPosX);
   float* y = ioStore.floats(ParticleStore::kPosY);

@@ -1,4 +1,4 @@
-// Neighbour search benchmarks (foundation issue): sort + table rebuild, the full pair-visiting pass, and
+// Neighbour search benchmarks: sort + table rebuild, the full pair-visiting pass, and
 // both together, for a fluid block (radius 2x spacing, ~33 neighbours) over N and thread count.
 //
 // Counters: per_particle and per_pair are *seconds* per particle (per neighbour pair) per iteration, shown
@@ -111,7 +111,7 @@ void BM_PairPassScalar(benchmark::State& ioState) {
   f.report(ioState);
 }
 
-// The seed's same-cell shortcut: what it saves (its error is measured by the accuracy sweep).
+// The same-cell-only search: what it saves (its error is measured by the accuracy sweep).
 void BM_PairPassSameCellOnly(benchmark::State& ioState) {
   Fixture f(static_cast<uint32_t>(ioState.range(0)), static_cast<int>(ioState.range(1)),
             NeighborMode::SameCellOnly);

@@ -6,6 +6,7 @@
 // The scene: a dam-break column (2 : 1 : 1 block at spacing 1 cm) in an open box, advanced 20 steps
 // before timing so the state is moving and the sort is not trivially presorted.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 
 #include <algorithm>
 #include <string>
@@ -46,10 +47,17 @@ SceneDesc damBreakScene(uint32_t inN, std::vector<EffectDesc> inEffects, KernelT
   return s;
 }
 
+/// Bytes the heap holds now (glibc's mallinfo2: small blocks plus mmapped ones).
+std::size_t heapInUse() {
+  const struct mallinfo2 m = mallinfo2();
+  return m.uordblks + m.hblkhd;
+}
+
 void runStep(benchmark::State& ioState, std::vector<EffectDesc> inEffects,
              KernelType inKernel = KernelType::CubicSpline, SolverType inSolver = SolverType::Wcsph,
              bool inPairLists = true) {
   const uint32_t n = static_cast<uint32_t>(ioState.range(0));
+  const std::size_t heapBefore = heapInUse();
   auto created = World::create(damBreakScene(n, std::move(inEffects), inKernel, inSolver, inPairLists),
                                static_cast<int>(ioState.range(1)));
   if (!created) {
@@ -82,6 +90,8 @@ void runStep(benchmark::State& ioState, std::vector<EffectDesc> inEffects,
     ioState.counters[name + "_ms"] = t.*s.field / steps;
   }
   ioState.counters["store_MiB"] = double(w.particles().bytes()) / (1024.0 * 1024.0);
+  // Everything the world holds after its steps (columns, grid, pair list, solver scratch), per particle.
+  ioState.counters["bytes_per_particle"] = double(heapInUse() - heapBefore) / w.particles().size();
 }
 
 void BM_WcsphStep(benchmark::State& ioState) { runStep(ioState, {{"viscosity", {{"nu", 0.002f}}}}); }

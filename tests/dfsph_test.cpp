@@ -99,10 +99,10 @@ TEST(Dfsph, AStepShortOfTheRequestLeavesNoSliver) {
 
 TEST(Dfsph, FrameTimesAreReachedWithoutACascadeOfHalvings) {
   // advanceTo halves the rest of a frame when it is between one and two of the last steps. The half it
-  // leaves equals the step just taken up to float rounding, and rounding upwards used to count as "more
-  // than one step": so it halved again, and again, and the frame ended in 0.7, 0.35, 0.18, 0.09 ms steps
-  // (measured in the pour, where such a cascade ended many frames and one flung cup-floor particles at
-  // 2.3 m/s). The step that lands on a frame time must be at least a quarter of a stable step.
+  // leaves equals the step just taken up to float rounding; were rounding upwards to count as "more
+  // than one step", it would halve again, and again, and the frame would end in 0.7, 0.35, 0.18, 0.09 ms
+  // steps (measured in the pour without the margin: such a cascade ended many frames and one flung
+  // cup-floor particles at 2.3 m/s). The step that lands on a frame time must be at least a quarter of a stable step.
   SceneDesc scene = dfsphDamBreak(0.04f);
   auto w = make(scene);
   const uint32_t n = w->particles().size();

@@ -246,8 +246,7 @@ TEST(MeshCollider, FluidDroppedIntoTheTeacupStaysInIt) {
   // that splashed over the rim are counted, not hidden. They are the jets of a flat impact (the block
   // lands at 0.34 m/s and its edges jet at up to 1.6 m/s, some over the rim), and their number is chaotic
   // in the rounding: 21-29 in the AVX2 and AVX-512 builds, 36 in the SPH_SIMD=scalar build, 39 with one
-  // pair sum's products added in another order (sixth session). Hence 2 %, not the 1 % that the first
-  // builds suggested, which failed the scalar build.
+  // pair sum's products added in another order. Hence 2 %: 1 % fails the scalar build.
   const ParticleStore& s = w->particles();
   uint32_t outside = 0;
   for (uint32_t i = 0; i < n; ++i) {
@@ -262,8 +261,8 @@ TEST(MeshCollider, FluidDroppedIntoTheTeacupStaysInIt) {
 // Tea settling in the teacup (DFSPH, 2.5 mm, the pour's settings): the particles in the cup's concave
 // floor ring stay near rest density. The most compressed particle, averaged over the frames from 1.0 to
 // 1.5 s: 5.2 % over rest density with the normal taken as central differences of the interpolated
-// distance half a cell apart (before the tenth session), 3.2 % with the nodes' gradients blended (two
-// cells wide); AVX2 build, measured.
+// distance half a cell apart, 3.2 % with the nodes' gradients blended (two cells wide, as MeshSdf does);
+// AVX2 build, measured.
 TEST(MeshColliderSlow, TeaAtRestInTheCupHasNoCompressedFloorRing) {
   SceneDesc scene = teaInTheCup({-0.02f, -0.02f, 0.0075f}, {0.02f, 0.02f, 0.045f});
   scene.colliders[0].friction = 0.05f;  // the cup as the pour places it

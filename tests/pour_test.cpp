@@ -59,7 +59,7 @@ TEST(PourHeavy, TeaLeavesTheSpoutAndFillsTheCup) {
 // step up to ~0.3 mm nearer (measured: 1.0 mm at the closest, against the 1.25 mm contact distance).
 // Every emitted particle is there. At the end the tea is accounted for: in the cup, in flight or
 // spilled on the table, each particle carrying m / rho0 of tea; at least 10 000 particles in the cup
-// (the real-time pour), at most 1 % spilled, and the tea in the cup holds its volume: sum
+// (what the real-time pour promises), at most 1 % spilled, and the tea in the cup holds its volume: sum
 // m / rho_i over the cup's particles within 3 % of their rest volume (measured: 0.5 % less; a solve
 // that let the tea compress would sink the level).
 TEST(PourSlow, WholePourKeepsEveryParticleOutOfTheWallsAndAccountsForTheTea) {

@@ -15,7 +15,7 @@ Cost: wall seconds per simulated second (2 threads), steps, DFSPH iterations per
 
 Settings, varied one at a time around each solver's baseline (--full: a larger grid and longer runs):
 solver (WCSPH at several speeds of sound, i.e. stiffnesses; DFSPH at several tolerances), spacing, CFL
-factor, kernel, and the neighbour mode (exact against the seed's "same cell only").
+factor, kernel, and the neighbour mode (exact against "same cell only").
 """
 import argparse
 import csv

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The main job: install missing Debian packages, build (Release), and show the best scene teapour has.
-# The main job is the pour (scenes/pour.json: a tilting teapot pours into a teacup, DFSPH): in a window
+# The main demo: install missing Debian packages, build (Release), and show the best scene teapour has.
+# The main demo is the pour (scenes/pour.json: a tilting teapot pours into a teacup, DFSPH): in a window
 # (teapour_view, the realistic tea look at the realtime preset) where a display exists, otherwise rendered
 # headless at the offline preset to out/pour_frames/frame_NNNNN.png plus pour.mp4 (with ffmpeg).
 # Extra arguments go to the program that runs.

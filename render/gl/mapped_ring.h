@@ -33,7 +33,7 @@ class MappedRing {
 
   /// The next region, after waiting for the GPU to finish with it.
   Region acquire();
-  /// Marks the region as in use by the GL commands issued so far (call after the draw).
+  /// Marks the region as in use by the GL commands submitted so far (call after the draw).
   void release(const Region& inRegion);
 
   GLuint buffer() const { return m_buffer; }

@@ -1,6 +1,6 @@
 // SphereRenderer: particles as lit spheres, instanced, fed by the MappedRing. Two modes: ray-cast
 // impostors on camera-facing quads (correct depth, 4 vertices per particle: the choice for large counts)
-// and the seed's triangulated icospheres (a chosen subdivision level).
+// and triangulated icospheres (a chosen subdivision level).
 //
 // Per particle the ring holds 16 bytes: x, y, z and one colour value (speed, density or pressure),
 // written straight from the solver's columns in parallel blocks: no intermediate copy, no allocation.

@@ -55,7 +55,7 @@ class TaskPool {
   void parallelFor(uint32_t inCount, uint32_t inBlockSize, BlockFn inFn) const;
 
   /// Keeps the workers spinning for this pool's loops from construction to destruction (see above).
-  /// Hold one around a burst of short loops issued from one thread, such as a step; not nestable.
+  /// Hold one around a burst of short loops started from one thread, such as a step; not nestable.
   /// With inEnable false it does nothing (oneTBB's own split is as good once loops are long).
   class Hold {
    public:

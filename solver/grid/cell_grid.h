@@ -28,7 +28,7 @@ class CellGrid {
  public:
   /// Sets the neighbour radius (support radius h); the cell size follows from it.
   void setRadius(float inRadius);
-  /// Selects exact 27-cell search (default) or the seed's same-cell shortcut.
+  /// Selects exact 27-cell search (default) or the same-cell-only search (incomplete, kept to measure it).
   void setMode(NeighborMode inMode) { m_mode = inMode; }
   /// Forces the key table to 2^inBits cells (0 = automatic, next power of two >= particle count).
   /// Small tables force collisions; tests use this to prove collisions cost time only.

@@ -25,6 +25,117 @@
 
 namespace sph {
 
+namespace detail {
+
+/// One particle's kernel sums over its neighbours, reduced to floats.
+struct KernelSums {
+  float rho = 0.0f;              ///< sum_j m_j W_ij
+  float gx = 0.0f, gy = 0.0f, gz = 0.0f;  ///< sum_j m_j grad W_ij
+  float sq = 0.0f;               ///< sum_j |m_j grad W_ij|^2
+  float count = 0.0f;            ///< neighbours within the support, the particle itself included
+};
+
+/// The kernel's share of one batch of pairs (of either width): adds m_j W to ioRho and (m_j g r)^2 to
+/// ioSq, and returns s = m_j g(r), so that m_j grad W_ij = s x_ij.
+template <class K, class B>
+inline B addKernel(const K& inKernel, B& ioRho, B& ioSq, B inMj, B inR2, B inR) {
+  ioRho = simd::fma(inMj, inKernel.w(inR), ioRho);
+  const B s = inMj * inKernel.gradScale(inR);
+  ioSq = simd::fma(s * s, inR2, ioSq);
+  return s;
+}
+
+/// The sums over the packed candidates of particle i's cells (the reference path, no list).
+template <class F, class K>
+inline KernelSums sumWalked(const K& inKernel, const CellGather<F, 2>& inGather, float inX, float inY, float inZ) {
+  const float* m = inGather.col(0);
+  F rho(0.0f), gx(0.0f), gy(0.0f), gz(0.0f), sq(0.0f), count(0.0f);
+  inGather.forEachChunk(inX, inY, inZ, [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
+    const F s = addKernel(inKernel, rho, sq, simd::select(inMask, simd::load<F>(m + inK), F(0.0f)), inR2, simd::sqrt(inR2));
+    gx = simd::fma(s, inDx, gx);
+    gy = simd::fma(s, inDy, gy);
+    gz = simd::fma(s, inDz, gz);
+    count += simd::select(inMask, F(1.0f), F(0.0f));
+  });
+  return {simd::reduceAdd(rho), simd::reduceAdd(gx), simd::reduceAdd(gy), simd::reduceAdd(gz), simd::reduceAdd(sq),
+          simd::reduceAdd(count)};
+}
+
+/// m_j and x_ij of the pairs being listed for one particle, as floats until G_ij is stored.
+struct ListScratch {
+  std::vector<float> mass, x, y, z;
+};
+
+/// Lists particle i's pairs into ioPairs (its run padded to whole FloatP batches) and returns the sums,
+/// taken over the list. First the neighbours (~30 of ~150 packed candidates) are compacted into the list
+/// with their x_ij, then the kernel runs on the list alone: its square root and (cubic spline) division
+/// cost more than the distance test, and four in five candidates are not neighbours. The density's
+/// r = 0 terms (i itself, exact duplicates: G = 0) are added to rho but not listed.
+template <class F, class K>
+inline KernelSums sumAndList(const K& inKernel, const CellGather<F, 2>& inGather, uint32_t inI, float inX, float inY,
+                             float inZ, PairList& ioList, PairBlock& ioPairs, ListScratch& ioScratch) {
+  constexpr int W = simd::Traits<F>::kWidth;
+  using P = simd::FloatP;  // the pair list's batch
+  constexpr int WP = simd::Traits<P>::kWidth;
+  const float* m = inGather.col(0);
+  const float* index = inGather.col(1);
+  ioPairs.reserve(inGather.count(), ioList.distances);
+  if (ioScratch.mass.size() < std::size_t(inGather.count()) + 2 * W) {
+    for (auto* v : {&ioScratch.mass, &ioScratch.x, &ioScratch.y, &ioScratch.z}) v->resize(std::size_t(inGather.count()) * 2 + 2 * W);
+  }
+  const uint32_t first = ioPairs.size;
+  ioList.begin[inI] = first;
+  uint32_t n = first;
+  F massAtZero(0.0f), count(0.0f);
+  // The columns' addresses in locals: the compressed stores may alias anything, so members would be
+  // reloaded after every store.
+  int32_t* const pj = ioPairs.j.data();
+  float* const pgx = ioScratch.x.data() - first;
+  float* const pgy = ioScratch.y.data() - first;
+  float* const pgz = ioScratch.z.data() - first;
+  float* const pm = ioScratch.mass.data() - first;
+  inGather.forEachChunk(inX, inY, inZ, [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
+    const F mj = simd::load<F>(m + inK);
+    count += simd::select(inMask, F(1.0f), F(0.0f));
+    // r = 0 (i itself; a duplicate has G = 0 too) adds to the density only, not to the list.
+    massAtZero += simd::select(inMask & (inR2 <= F(0.0f)), mj, F(0.0f));
+    const auto keep = inMask & (inR2 > F(0.0f));
+    const uint32_t at = n;
+    n += static_cast<uint32_t>(simd::compressStoreIndex(pj + at, keep, simd::load<F>(index + inK)));
+    simd::compressStore(pgx + at, keep, inDx);
+    simd::compressStore(pgy + at, keep, inDy);
+    simd::compressStore(pgz + at, keep, inDz);
+    simd::compressStore(pm + at, keep, mj);
+  });
+  // Pad the run to whole pair batches (FloatP) with (i, x_ij = 0, m = 0): the sums below and the listed
+  // passes then need no tail mask (G = 0 there; the kernel is finite at r = 0).
+  for (; (n - first) % WP != 0; ++n) {
+    ioPairs.j[n] = static_cast<int32_t>(4 * inI);
+    pgx[n] = pgy[n] = pgz[n] = pm[n] = 0.0f;
+  }
+  ioPairs.size = n;
+  ioList.end[inI] = n;
+  // The kernel over the listed pairs, in pair batches; the list keeps G_ij = m_j grad W_ij in fixed point
+  // (the sums here, and so the factor, use the floats).
+  const P invStep(1.0f / ioList.gStep);
+  P rhoP(0.0f), gxP(0.0f), gyP(0.0f), gzP(0.0f), sqP(0.0f);
+  for (uint32_t k = first; k < n; k += WP) {
+    const P dx = simd::load<P>(pgx + k), dy = simd::load<P>(pgy + k), dz = simd::load<P>(pgz + k);
+    const P r2 = simd::fma(dz, dz, simd::fma(dy, dy, dx * dx)), r = simd::sqrt(r2);
+    if (ioList.distances) simd::storeU(ioPairs.r.data() + k, r);
+    const P sc = addKernel(inKernel, rhoP, sqP, simd::load<P>(pm + k), r2, r);
+    const P sx = sc * dx, sy = sc * dy, sz = sc * dz;
+    gxP += sx, gyP += sy, gzP += sz;
+    simd::storeFixed16(ioPairs.gx.data() + k, sx * invStep);
+    simd::storeFixed16(ioPairs.gy.data() + k, sy * invStep);
+    simd::storeFixed16(ioPairs.gz.data() + k, sz * invStep);
+  }
+  return {simd::reduceAdd(rhoP) + simd::reduceAdd(massAtZero) * inKernel.w0,
+          simd::reduceAdd(gxP), simd::reduceAdd(gyP), simd::reduceAdd(gzP), simd::reduceAdd(sqP), simd::reduceAdd(count)};
+}
+
+}  // namespace detail
+
 /// Density, DFSPH factor and neighbour count (including the particle itself) of every particle. The wall
 /// share of density and its gradient must already be in rho's wall part: inWallPhi(i, grad) returns
 /// rho0 * Phi_i and writes rho0 * grad Phi_i. inOut(i, rho, alpha, neighbours). With outPairs, also
@@ -33,19 +144,13 @@ namespace sph {
 template <class F, class K, class Wall, class Out>
 void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const K& inKernel, const FluidView& inV,
                            const float* inIndex, const Wall& inWallPhi, const Out& inOut, PairList* outPairs) {
-  constexpr int W = simd::Traits<F>::kWidth;
-  using P = simd::FloatP;  // the pair list's batch
-  constexpr int WP = simd::Traits<P>::kWidth;
   if (outPairs) outPairs->reset(inV.n, TaskPool::blockCount(inV.n, kPassBlock));
   inPool.parallelFor(inV.n, kPassBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     CellGather<F, 2> gather(inGrid, inV.x, inV.y, inV.z, {inV.m, inIndex});
     PairBlock* pairs = outPairs ? &outPairs->blocks[inBlock] : nullptr;
-    // m_j and x_ij of the pairs being listed for particle i, as floats until G_ij is stored
-    std::vector<float> listedMass, listedX, listedY, listedZ;
-    const P invStep(outPairs ? 1.0f / outPairs->gStep : 1.0f);
+    detail::ListScratch scratch;
     // The walls' terms first, in a loop of their own: its samples are independent, so their cache misses
-    // overlap, where between two particles' neighbour sums each waited alone (PROFILING.md, fourteenth
-    // session).
+    // overlap, where between two particles' neighbour sums each waited alone.
     struct WallShare {
       float rho;
       Vec3 grad;
@@ -54,96 +159,16 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
     for (uint32_t i = inBegin; i < inEnd; ++i) walls[i - inBegin].rho = inWallPhi(i, walls[i - inBegin].grad);
     for (uint32_t i = inBegin; i < inEnd;) {
       const uint32_t groupEnd = gather.gather(i, inEnd);
-      const float* m = gather.col(0);
-      const float* index = gather.col(1);
       for (; i < groupEnd; ++i) {
-        F rho(0.0f), gx(0.0f), gy(0.0f), gz(0.0f), sq(0.0f), count(0.0f);
-        // The kernel's share of one batch of pairs (of either width): adds m_j W to ioRho and (m_j g r)^2 to
-        // ioSq, and returns s = m_j g(r), so that m_j grad W_ij = s x_ij.
-        auto kernelSums = [&](auto& ioRho, auto& ioSq, auto inMj, auto inR2, auto r) {
-          ioRho = simd::fma(inMj, inKernel.w(r), ioRho);
-          const auto s = inMj * inKernel.gradScale(r);
-          ioSq = simd::fma(s * s, inR2, ioSq);
-          return s;
-        };
-        float rhoAtZero = 0.0f;  // listing: the masses at r = 0 (i itself, exact duplicates), times W(0)
-        struct {
-          float rho = 0.0f, gx = 0.0f, gy = 0.0f, gz = 0.0f, sq = 0.0f;
-        } sums;  // the kernel's sums, reduced from whichever accumulators the branch used
-        if (pairs) {
-          // Listing: first compact the neighbours (~30 of ~150 packed candidates) into the list with their
-          // x_ij, then evaluate the kernel on the list alone: its square root and (cubic spline) division
-          // cost more than the distance test, and four in five candidates are not neighbours.
-          pairs->reserve(gather.count(), outPairs->distances);
-          if (listedMass.size() < std::size_t(gather.count()) + 2 * W) {
-            for (auto* v : {&listedMass, &listedX, &listedY, &listedZ}) v->resize(std::size_t(gather.count()) * 2 + 2 * W);
-          }
-          const uint32_t first = pairs->size;
-          outPairs->begin[i] = first;
-          uint32_t n = first;
-          F massAtZero(0.0f);
-          // The columns' addresses in locals: the compressed stores may alias anything, so members would be
-          // reloaded after every store.
-          int32_t* const pj = pairs->j.data();
-          float* const pgx = listedX.data() - first;
-          float* const pgy = listedY.data() - first;
-          float* const pgz = listedZ.data() - first;
-          float* const pm = listedMass.data() - first;
-          gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
-            const F mj = simd::load<F>(m + inK);
-            count += simd::select(inMask, F(1.0f), F(0.0f));
-            // r = 0 (i itself; a duplicate has G = 0 too) adds to the density only, not to the list.
-            massAtZero += simd::select(inMask & (inR2 <= F(0.0f)), mj, F(0.0f));
-            const auto keep = inMask & (inR2 > F(0.0f));
-            const uint32_t at = n;
-            n += static_cast<uint32_t>(simd::compressStoreIndex(pj + at, keep, simd::load<F>(index + inK)));
-            simd::compressStore(pgx + at, keep, inDx);
-            simd::compressStore(pgy + at, keep, inDy);
-            simd::compressStore(pgz + at, keep, inDz);
-            simd::compressStore(pm + at, keep, mj);
-          });
-          // Pad the run to whole pair batches (FloatP) with (i, x_ij = 0, m = 0): the sums below and the
-          // listed passes then need no tail mask (G = 0 there; the kernel is finite at r = 0).
-          for (; (n - first) % WP != 0; ++n) {
-            pairs->j[n] = static_cast<int32_t>(4 * i);
-            pgx[n] = pgy[n] = pgz[n] = pm[n] = 0.0f;
-          }
-          pairs->size = n;
-          outPairs->end[i] = n;
-          // The kernel over the listed pairs, in pair batches; the list keeps G_ij = m_j grad W_ij in
-          // fixed point (the sums here, and so the factor, use the floats).
-          P rhoP(0.0f), gxP(0.0f), gyP(0.0f), gzP(0.0f), sqP(0.0f);
-          for (uint32_t k = first; k < n; k += WP) {
-            const P dx = simd::load<P>(pgx + k), dy = simd::load<P>(pgy + k), dz = simd::load<P>(pgz + k);
-            const P r2 = simd::fma(dz, dz, simd::fma(dy, dy, dx * dx)), r = simd::sqrt(r2);
-            if (outPairs->distances) simd::storeU(pairs->r.data() + k, r);
-            const P sc = kernelSums(rhoP, sqP, simd::load<P>(pm + k), r2, r);
-            const P sx = sc * dx, sy = sc * dy, sz = sc * dz;
-            gxP += sx, gyP += sy, gzP += sz;
-            simd::storeFixed16(pairs->gx.data() + k, sx * invStep);
-            simd::storeFixed16(pairs->gy.data() + k, sy * invStep);
-            simd::storeFixed16(pairs->gz.data() + k, sz * invStep);
-          }
-          sums = {simd::reduceAdd(rhoP), simd::reduceAdd(gxP), simd::reduceAdd(gyP), simd::reduceAdd(gzP),
-                  simd::reduceAdd(sqP)};
-          rhoAtZero = simd::reduceAdd(massAtZero) * inKernel.w0;
-        } else {
-          gather.forEachChunk(inV.x[i], inV.y[i], inV.z[i], [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
-            const F s = kernelSums(rho, sq, simd::select(inMask, simd::load<F>(m + inK), F(0.0f)), inR2, simd::sqrt(inR2));
-            gx = simd::fma(s, inDx, gx);
-            gy = simd::fma(s, inDy, gy);
-            gz = simd::fma(s, inDz, gz);
-            count += simd::select(inMask, F(1.0f), F(0.0f));
-          });
-          sums = {simd::reduceAdd(rho), simd::reduceAdd(gx), simd::reduceAdd(gy), simd::reduceAdd(gz), simd::reduceAdd(sq)};
-        }
-        const Vec3 wallGrad = walls[i - inBegin].grad;
-        const float wallRho = walls[i - inBegin].rho;
-        const Vec3 g{sums.gx + wallGrad.x, sums.gy + wallGrad.y, sums.gz + wallGrad.z};
+        const detail::KernelSums sums =
+            pairs ? detail::sumAndList(inKernel, gather, i, inV.x[i], inV.y[i], inV.z[i], *outPairs, *pairs, scratch)
+                  : detail::sumWalked(inKernel, gather, inV.x[i], inV.y[i], inV.z[i]);
+        const WallShare& wall = walls[i - inBegin];
+        const Vec3 g{sums.gx + wall.grad.x, sums.gy + wall.grad.y, sums.gz + wall.grad.z};
         const float denom = dot(g, g) + sums.sq;
         // A particle with no neighbours cannot be corrected by pressure: factor 0 (SPlisHSPlasH does the same).
         const float alpha = denom > 1e-6f * inV.m[i] * inV.m[i] / (inGrid.radius() * inGrid.radius()) ? 1.0f / denom : 0.0f;
-        inOut(i, sums.rho + rhoAtZero + wallRho, alpha, simd::reduceAdd(count));
+        inOut(i, sums.rho + wall.rho, alpha, sums.count);
       }
     }
   });

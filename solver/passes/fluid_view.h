@@ -48,15 +48,14 @@ inline FluidView makeFluidView(ParticleStore& ioStore, ColumnId inPOverRho2, Col
 
 /// Particles per parallel block in the neighbour passes (fixed: results do not depend on thread count).
 /// 256: the pour's 10 000 particles make 40 blocks, so the threads' last blocks end close together; with
-/// 1024 (10 blocks) the DFSPH density pass took 0.545 instead of 0.487 ms per step (twelfth session,
-/// alternating), while the 10k-1M step benchmarks stayed within their noise.
+/// 1024 (10 blocks) the DFSPH density pass took 0.545 instead of 0.487 ms per step (alternating runs),
+/// while the 10k-1M step benchmarks stayed within their noise.
 inline constexpr uint32_t kPassBlock = 256;
 
 /// Particles per block in the streaming loops (a few loads and stores per particle: integration, the
 /// sort's gather, the solver's per-particle updates). Within a held step (TaskPool::Hold) a 10 000-particle
 /// loop then splits over both threads; in 8 192-blocks it ran on the caller alone while the other thread
-/// spun, a fifth of that thread's time in the pour (PROFILING.md, fourteenth session). Element-wise, so
-/// results do not depend on it.
+/// spun, a fifth of that thread's time in the pour. Element-wise, so results do not depend on it.
 inline constexpr uint32_t kStreamBlock = 2048;
 
 }  // namespace sph

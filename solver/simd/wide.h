@@ -7,7 +7,13 @@
 //   FloatP          the pair list's batch: FloatW, or 8 lanes (FloatH) in an AVX-512 build.
 //
 // A pass is a template over F (Float1 or FloatX), so the scalar path is the same code at width 1 and a
-// test can compare both widths in one binary. All intrinsics stay behind xsimd.
+// test can compare both widths in one binary. The passes see only these types and functions; the
+// arithmetic is xsimd's. A few operations are raw AVX2 / AVX-512 intrinsics, all in this file, because
+// xsimd has no form of them that is as fast: the horizontal sum (xsimd's crossed 128-bit lanes with
+// vpermf128), the compressed store of the candidates that pass the distance test (vcompressps, or a
+// permute from a lookup table at 8 lanes), the 16-bit fixed-point loads and stores of the pair list, and
+// the lane-by-lane loads of neighbour values by offset (the hardware gather is slower; see loadLanes).
+// Each has a plain C++ branch for other instruction sets, checked against it by tests/wide_test.cpp.
 #pragma once
 
 #include <cmath>
@@ -16,6 +22,14 @@
 
 #if !defined(SPH_SIMD_SCALAR)
 #include <xsimd/xsimd.hpp>
+#endif
+
+// GCC 12's AVX-512 intrinsics pass an undefined vector as the masked builtins' pass-through
+// (_mm512_extractf64x4_pd, _mm512_cvttps_epi32), which it then reports as used uninitialized wherever
+// they are inlined: a false positive (fixed in GCC 13), silenced for the intrinsics of this file only.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 
 namespace sph::simd {
@@ -86,7 +100,7 @@ inline int compressStoreIndex(int32_t* outP, Mask1 inM, Float1 inIndex) {
 }
 // The lane loads take offsets, not indices: inOffset[k] = 4 j for element j, which is at once the byte
 // offset of float j and the float offset of 16-byte record j. Either address is then base + offset at
-// scale 1 or 4, with no shift per lane (the pair list stores 4 j; PROFILING.md, fourteenth session).
+// scale 1 or 4, with no shift per lane (the pair list stores 4 j).
 namespace detail {
 inline const float* atByte(const float* inBase, int32_t inOffset) {
   return reinterpret_cast<const float*>(reinterpret_cast<const char*>(inBase) + std::size_t(uint32_t(inOffset)));
@@ -349,7 +363,7 @@ using FloatW = FloatX;
 #if defined(__AVX512F__)
 // FloatH: eight lanes in an AVX-512 build, for the pair list. Each particle's pairs are padded to whole
 // batches, ~half a batch per particle on average: at 16 lanes a 33-pair run takes 48, at 8 lanes 40
-// (PROFILING.md, thirteenth session: the listed passes ran faster in an AVX2 build than at 16 lanes).
+// (the listed passes ran faster in an AVX2 build than at 16 lanes: PROFILING.md, rejected alternatives).
 using FloatH = xsimd::batch<float, xsimd::avx2>;
 using MaskH = FloatH::batch_bool_type;
 template <>
@@ -414,3 +428,7 @@ const char* isaName();
 const char* checkCpuSupport();
 
 }  // namespace sph::simd
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
