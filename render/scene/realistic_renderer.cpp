@@ -67,6 +67,64 @@ Result<bool> RealisticRenderer::resize(int inWidth, int inHeight, const Quality&
   return m_fluid->resize(w, h);
 }
 
+glm::mat4 RealisticRenderer::shadowPass(const RealisticFrame& inFrame, const MeshRenderer& inMeshes) {
+  // An orthographic sun view around the scene's bounding sphere. Only the porcelain casts: tea is
+  // translucent (a 5 mm stream passes ~90 % of the light), and an opaque depth map of its spheres drew a
+  // hard, jagged shadow of the stream on the cup's wall.
+  const glm::vec3 centre = 0.5f * (inFrame.lo + inFrame.hi);
+  const float radius = std::max(0.5f * glm::length(inFrame.hi - inFrame.lo), 1e-3f);
+  const glm::mat4 lightView = glm::lookAt(centre + m_sunDir * (2.0f * radius), centre,
+                                          std::abs(m_sunDir.z) > 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1));
+  const glm::mat4 lightProj = glm::ortho(-radius, radius, -radius, radius, 0.0f, 4.0f * radius);
+  const glm::mat4 lightVP = lightProj * lightView;
+  m_shadow.bind();
+  const float one = 1.0f;
+  glClearNamedFramebufferfv(m_shadow.fbo(), GL_DEPTH, 0, &one);
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_CULL_FACE);
+  inMeshes.drawShadow(lightVP);
+  return lightVP;
+}
+
+void RealisticRenderer::scenePass(const RealisticFrame& inFrame, const MeshRenderer& inMeshes, const glm::mat4& inLightVP) {
+  m_sceneMsaa.bind();
+  const float clear[4] = {0.0f, 0.0f, 0.0f, 1.0f}, one = 1.0f;
+  glClearNamedFramebufferfv(m_sceneMsaa.fbo(), GL_COLOR, 0, clear);
+  glClearNamedFramebufferfv(m_sceneMsaa.fbo(), GL_DEPTH, 0, &one);
+  if (m_msaa > 1) glEnable(GL_MULTISAMPLE);
+  // The environment behind everything, then the lit meshes.
+  const GLuint bg = m_background.id();
+  glUseProgram(bg);
+  const glm::mat4 invViewProj = glm::inverse(inFrame.proj * inFrame.view);
+  glProgramUniformMatrix4fv(bg, 0, 1, GL_FALSE, &invViewProj[0][0]);
+  glProgramUniform3fv(bg, 1, 1, &inFrame.eye[0]);
+  glProgramUniform3fv(bg, 20, 1, &m_sunDir[0]);
+  glDepthMask(GL_FALSE);
+  glDisable(GL_DEPTH_TEST);
+  glBindVertexArray(m_emptyVao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_TRUE);
+  LitFrame lit{inFrame.view, inFrame.proj, inFrame.eye, m_sunDir, m_sunColour, inLightVP, m_shadow.depth()};
+  inMeshes.drawLit(lit);
+  m_sceneMsaa.blitTo(m_scene, true, true);
+}
+
+void RealisticRenderer::tonemapPass(const Quality& inQuality, GLuint inTargetFbo, int inWidth, int inHeight) {
+  glBindFramebuffer(GL_FRAMEBUFFER, inTargetFbo);
+  glViewport(0, 0, inWidth, inHeight);
+  glDisable(GL_DEPTH_TEST);
+  const GLuint prog = m_tonemap.id();
+  glUseProgram(prog);
+  glProgramUniform1i(prog, 0, inQuality.supersample);
+  glProgramUniform1f(prog, 1, 1.0f);
+  glBindTextureUnit(0, m_hdr.colour());
+  glBindVertexArray(m_emptyVao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glEnable(GL_DEPTH_TEST);
+}
+
 Result<bool> RealisticRenderer::render(const RealisticFrame& inFrame, const MeshRenderer& inMeshes,
                                        const Quality& inQuality, GLuint inTargetFbo, int inWidth, int inHeight) {
   if (auto ok = resize(inWidth, inHeight, inQuality); !ok) return ok.errors();
@@ -94,50 +152,11 @@ Result<bool> RealisticRenderer::render(const RealisticFrame& inFrame, const Mesh
   look.maxFilterPixels = 16 * inQuality.supersample;
   FluidInput fluid{inFrame.buffer, inFrame.offset, inFrame.count, inFrame.view, inFrame.proj};
 
-  // Shadow: an orthographic sun view around the scene's bounding sphere. Only the porcelain casts: tea is
-  // translucent (a 5 mm stream passes ~90 % of the light), and an opaque depth map of its spheres drew a
-  // hard, jagged shadow of the stream on the cup's wall.
-  const glm::vec3 centre = 0.5f * (inFrame.lo + inFrame.hi);
-  const float radius = std::max(0.5f * glm::length(inFrame.hi - inFrame.lo), 1e-3f);
-  const glm::mat4 lightView = glm::lookAt(centre + m_sunDir * (2.0f * radius), centre,
-                                          std::abs(m_sunDir.z) > 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1));
-  const glm::mat4 lightProj = glm::ortho(-radius, radius, -radius, radius, 0.0f, 4.0f * radius);
-  const glm::mat4 lightVP = lightProj * lightView;
-  m_shadow.bind();
-  const float one = 1.0f;
-  glClearNamedFramebufferfv(m_shadow.fbo(), GL_DEPTH, 0, &one);
-  glEnable(GL_DEPTH_TEST);
-  glDepthMask(GL_TRUE);
-  glDisable(GL_CULL_FACE);
-  inMeshes.drawShadow(lightVP);
+  // The passes in order (README, "The tea look"), each timed when profiling.
+  const glm::mat4 lightVP = shadowPass(inFrame, inMeshes);
   lap(m_times.shadow);
-
-  // Scene: the lit meshes, multisampled, then resolved to single-sample colour and depth.
-  m_sceneMsaa.bind();
-  const float clear[4] = {0.0f, 0.0f, 0.0f, 1.0f};
-  glClearNamedFramebufferfv(m_sceneMsaa.fbo(), GL_COLOR, 0, clear);
-  glClearNamedFramebufferfv(m_sceneMsaa.fbo(), GL_DEPTH, 0, &one);
-  if (m_msaa > 1) glEnable(GL_MULTISAMPLE);
-  {
-    const GLuint bg = m_background.id();
-    glUseProgram(bg);
-    const glm::mat4 invViewProj = glm::inverse(inFrame.proj * inFrame.view);
-    glProgramUniformMatrix4fv(bg, 0, 1, GL_FALSE, &invViewProj[0][0]);
-    glProgramUniform3fv(bg, 1, 1, &inFrame.eye[0]);
-    glProgramUniform3fv(bg, 20, 1, &m_sunDir[0]);
-    glDepthMask(GL_FALSE);
-    glDisable(GL_DEPTH_TEST);
-    glBindVertexArray(m_emptyVao);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-    glEnable(GL_DEPTH_TEST);
-    glDepthMask(GL_TRUE);
-  }
-  LitFrame lit{inFrame.view, inFrame.proj, inFrame.eye, m_sunDir, m_sunColour, lightVP, m_shadow.depth()};
-  inMeshes.drawLit(lit);
-  m_sceneMsaa.blitTo(m_scene, true, true);
+  scenePass(inFrame, inMeshes, lightVP);
   lap(m_times.scene);
-
-  // The tea.
   m_fluid->depthPass(fluid, look, m_scene);
   lap(m_times.fluidDepth);
   m_fluid->thicknessPass(fluid, look, m_scene);
@@ -146,19 +165,7 @@ Result<bool> RealisticRenderer::render(const RealisticFrame& inFrame, const Mesh
   lap(m_times.smooth);
   m_fluid->compositePass(fluid, look, m_scene.colour(), m_sunDir, m_sunColour, m_hdr);
   lap(m_times.composite);
-
-  // Tone map into the caller's framebuffer.
-  glBindFramebuffer(GL_FRAMEBUFFER, inTargetFbo);
-  glViewport(0, 0, inWidth, inHeight);
-  glDisable(GL_DEPTH_TEST);
-  const GLuint prog = m_tonemap.id();
-  glUseProgram(prog);
-  glProgramUniform1i(prog, 0, inQuality.supersample);
-  glProgramUniform1f(prog, 1, 1.0f);
-  glBindTextureUnit(0, m_hdr.colour());
-  glBindVertexArray(m_emptyVao);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
-  glEnable(GL_DEPTH_TEST);
+  tonemapPass(inQuality, inTargetFbo, inWidth, inHeight);
   lap(m_times.tonemap);
   return true;
 }

@@ -70,6 +70,12 @@ class RealisticRenderer {
  private:
   RealisticRenderer() = default;
   Result<bool> resize(int inWidth, int inHeight, const Quality& inQuality);
+  /// The sun's depth map of the porcelain; returns the light's view-projection.
+  glm::mat4 shadowPass(const RealisticFrame& inFrame, const MeshRenderer& inMeshes);
+  /// The environment and the lit meshes, multisampled, resolved into m_scene.
+  void scenePass(const RealisticFrame& inFrame, const MeshRenderer& inMeshes, const glm::mat4& inLightVP);
+  /// m_hdr, box-filtered and tone mapped, into the caller's framebuffer.
+  void tonemapPass(const Quality& inQuality, GLuint inTargetFbo, int inWidth, int inHeight);
 
   std::unique_ptr<FluidRenderer> m_fluid;
   Program m_tonemap, m_background;

@@ -28,16 +28,18 @@ namespace sph {
 
 /// One solid primitive with a signed distance. Each field belongs to one kind and means one thing.
 struct Primitive {
+  // What the wall term and the contacts read for every particle comes first, the mesh's pose leading
+  // (the pour's walls are meshes), so a primitive's hot fields share the first cache lines.
   enum class Kind : uint8_t { HalfSpace, Ball, OpenBox, Mesh } kind;
+  Vec3 origin;                    ///< mesh: where its local origin is now
+  Vec3 rx{1, 0, 0}, ry{0, 1, 0}, rz{0, 0, 1};  ///< mesh: rotation, the local axes in world coordinates
+  std::shared_ptr<const MeshSdf> mesh;       ///< mesh: its distance field in the local frame
   Vec3 planePoint;                ///< half-space: a point on its surface
   Vec3 planeNormal{0, 0, 1};      ///< half-space: unit normal out of the solid
   Vec3 ballCentre;                ///< ball
   float ballRadius = 0.0f;        ///< ball
   Vec3 boxMin, boxMax;            ///< open box: the cavity's corners (its top, z = boxMax.z, is open)
   float boxWall = 0.0f;           ///< open box: wall and floor thickness
-  Vec3 origin;                    ///< mesh: where its local origin is now
-  Vec3 rx{1, 0, 0}, ry{0, 1, 0}, rz{0, 0, 1};  ///< mesh: rotation, the local axes in world coordinates
-  std::shared_ptr<const MeshSdf> mesh;       ///< mesh: its distance field in the local frame
   Vec3 baseOrigin, baseRx{1, 0, 0}, baseRy{0, 1, 0}, baseRz{0, 0, 1};  ///< mesh: the pose before any motion
   Vec3 pivot, omega;      ///< moving mesh: rotation pivot and angular velocity [rad/s] (zero when static)
 

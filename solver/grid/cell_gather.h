@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/force_inline.h"
 #include "grid/cell_grid.h"
 #include "simd/wide.h"
 
@@ -33,7 +34,7 @@ class CellGather {
 
   /// Gathers for the group of particles starting at inBegin that share its cell (stopping at inEnd);
   /// returns the end of the group.
-  uint32_t gather(uint32_t inBegin, uint32_t inEnd) {
+  SPH_FORCE_INLINE uint32_t gather(uint32_t inBegin, uint32_t inEnd) {
     float lo[3] = {m_x[inBegin], m_y[inBegin], m_z[inBegin]}, hi[3] = {lo[0], lo[1], lo[2]};
     uint32_t groupEnd = inBegin + 1;
     auto grow = [&](uint32_t inI) {

@@ -19,6 +19,7 @@
 #include <array>
 #include <vector>
 
+#include "core/force_inline.h"
 #include "grid/cell_gather.h"
 #include "grid/pair_list.h"
 #include "passes/fluid_view.h"
@@ -38,7 +39,7 @@ struct KernelSums {
 /// The kernel's share of one batch of pairs (of either width): adds m_j W to ioRho and (m_j g r)^2 to
 /// ioSq, and returns s = m_j g(r), so that m_j grad W_ij = s x_ij.
 template <class K, class B>
-inline B addKernel(const K& inKernel, B& ioRho, B& ioSq, B inMj, B inR2, B inR) {
+SPH_FORCE_INLINE B addKernel(const K& inKernel, B& ioRho, B& ioSq, B inMj, B inR2, B inR) {
   ioRho = simd::fma(inMj, inKernel.w(inR), ioRho);
   const B s = inMj * inKernel.gradScale(inR);
   ioSq = simd::fma(s * s, inR2, ioSq);
@@ -47,7 +48,7 @@ inline B addKernel(const K& inKernel, B& ioRho, B& ioSq, B inMj, B inR2, B inR) 
 
 /// The sums over the packed candidates of particle i's cells (the reference path, no list).
 template <class F, class K>
-inline KernelSums sumWalked(const K& inKernel, const CellGather<F, 2>& inGather, float inX, float inY, float inZ) {
+SPH_FORCE_INLINE KernelSums sumWalked(const K& inKernel, const CellGather<F, 2>& inGather, float inX, float inY, float inZ) {
   const float* m = inGather.col(0);
   F rho(0.0f), gx(0.0f), gy(0.0f), gz(0.0f), sq(0.0f), count(0.0f);
   inGather.forEachChunk(inX, inY, inZ, [&](uint32_t inK, auto inMask, F inDx, F inDy, F inDz, F inR2) {
@@ -72,8 +73,9 @@ struct ListScratch {
 /// cost more than the distance test, and four in five candidates are not neighbours. The density's
 /// r = 0 terms (i itself, exact duplicates: G = 0) are added to rho but not listed.
 template <class F, class K>
-inline KernelSums sumAndList(const K& inKernel, const CellGather<F, 2>& inGather, uint32_t inI, float inX, float inY,
-                             float inZ, PairList& ioList, PairBlock& ioPairs, ListScratch& ioScratch) {
+SPH_FORCE_INLINE KernelSums sumAndList(const K& inKernel, const CellGather<F, 2>& inGather, uint32_t inI, float inX, float inY,
+                                       float inZ, simd::FloatP inInvStep, PairList& ioList, PairBlock& ioPairs,
+                                       ListScratch& ioScratch) {
   constexpr int W = simd::Traits<F>::kWidth;
   using P = simd::FloatP;  // the pair list's batch
   constexpr int WP = simd::Traits<P>::kWidth;
@@ -117,7 +119,7 @@ inline KernelSums sumAndList(const K& inKernel, const CellGather<F, 2>& inGather
   ioList.end[inI] = n;
   // The kernel over the listed pairs, in pair batches; the list keeps G_ij = m_j grad W_ij in fixed point
   // (the sums here, and so the factor, use the floats).
-  const P invStep(1.0f / ioList.gStep);
+  const P invStep = inInvStep;  // 1 / PairList::gStep
   P rhoP(0.0f), gxP(0.0f), gyP(0.0f), gzP(0.0f), sqP(0.0f);
   for (uint32_t k = first; k < n; k += WP) {
     const P dx = simd::load<P>(pgx + k), dy = simd::load<P>(pgy + k), dz = simd::load<P>(pgz + k);
@@ -149,6 +151,7 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
     CellGather<F, 2> gather(inGrid, inV.x, inV.y, inV.z, {inV.m, inIndex});
     PairBlock* pairs = outPairs ? &outPairs->blocks[inBlock] : nullptr;
     detail::ListScratch scratch;
+    const simd::FloatP invStep(outPairs ? 1.0f / outPairs->gStep : 1.0f);
     // The walls' terms first, in a loop of their own: its samples are independent, so their cache misses
     // overlap, where between two particles' neighbour sums each waited alone.
     struct WallShare {
@@ -161,7 +164,7 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
       const uint32_t groupEnd = gather.gather(i, inEnd);
       for (; i < groupEnd; ++i) {
         const detail::KernelSums sums =
-            pairs ? detail::sumAndList(inKernel, gather, i, inV.x[i], inV.y[i], inV.z[i], *outPairs, *pairs, scratch)
+            pairs ? detail::sumAndList(inKernel, gather, i, inV.x[i], inV.y[i], inV.z[i], invStep, *outPairs, *pairs, scratch)
                   : detail::sumWalked(inKernel, gather, inV.x[i], inV.y[i], inV.z[i]);
         const WallShare& wall = walls[i - inBegin];
         const Vec3 g{sums.gx + wall.grad.x, sums.gy + wall.grad.y, sums.gz + wall.grad.z};
@@ -175,7 +178,7 @@ void dfsphDensityAndFactor(const TaskPool& inPool, const CellGrid& inGrid, const
 }
 
 /// The walls' share of D rho_i / Dt under the current velocities, rho0 v_i . grad Phi_i (static walls).
-inline float wallDensityChange(const FluidView& inV, uint32_t inI, float inRho0) {
+SPH_FORCE_INLINE float wallDensityChange(const FluidView& inV, uint32_t inI, float inRho0) {
   return inRho0 * (inV.vx[inI] * inV.wgx[inI] + inV.vy[inI] * inV.wgy[inI] + inV.vz[inI] * inV.wgz[inI]);
 }
 
