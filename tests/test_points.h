@@ -21,8 +21,8 @@ struct Points {
 };
 
 /// Uniform random points in [lo, hi)^3.
-inline Points randomPoints(uint32_t inN, float inLo, float inHi, uint32_t inSeed) {
-  std::mt19937 rng(inSeed);
+inline Points randomPoints(uint32_t inN, float inLo, float inHi, uint32_t inRandomSeed) {
+  std::mt19937 rng(inRandomSeed);
   std::uniform_real_distribution<float> u(inLo, inHi);
   Points p;
   for (uint32_t i = 0; i < inN; ++i) p.add(u(rng), u(rng), u(rng));

@@ -38,7 +38,7 @@ struct EffectContext {
 /// What an effect reads beyond its own particle, declared so that the step decides how to serve it.
 struct EffectNeeds {
   /// Sums over the neighbours' velocities and volumes at their distances |x_ij|: the step may hand it a
-  /// pair list with distances (NeighbourSource::listed) instead of the cells.
+  /// pair list with distances (NeighbourSource::pairList) instead of the cells.
   bool neighbourVelocities = false;
   /// > 0: the effect's acceleration is exactly nu sum_j V_j (v_j - v_i) lap W_visc(r_ij) (Mueller et al.
   /// 2003 eq. 22) with this nu, so a neighbour pass that the step runs anyway may add it in place of apply()

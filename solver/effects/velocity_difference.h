@@ -2,7 +2,7 @@
 //     s_i = sum_j V_j w(r_ij) (v_j - v_i),
 // over packed per-cell candidates (CellGather), with a radial weight w chosen by the effect (Mueller's
 // viscosity Laplacian, or the smoothing kernel for XSPH). inOut(i, sx, sy, sz) receives each particle's sum.
-// When the step hands a pair list that matches the state (NeighbourSource::listed), the sum runs over its pairs instead:
+// When the step hands a pair list that matches the state (NeighbourSource::pairList), the sum runs over its pairs instead:
 // their distances and the neighbours' (v, V) records, no candidate tests and no kernel on non-neighbours.
 // The list leaves out pairs at r = 0 (i itself, and exact duplicates, whose terms the cell walk adds), and
 // its padding pairs (i, i, r = 0) add v_i - v_i = 0.
@@ -18,8 +18,8 @@ template <class F, class Weight, class Out>
 void sumVelocityDifferencesListed(const EffectContext& inCtx, const Weight& inWeight, const Out& inOut) {
   constexpr int W = simd::Traits<F>::kWidth;
   const FluidView& v = inCtx.view;
-  const PairList& list = *inCtx.neighbours.listed.pairs;
-  const float* rec = inCtx.neighbours.listed.records;
+  const PairList& list = *inCtx.neighbours.pairList.pairs;
+  const float* rec = inCtx.neighbours.pairList.records;
   inCtx.pool.parallelFor(v.n, kListBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     const PairBlock& pairs = list.blocks[inBegin / kPassBlock];
     for (uint32_t i = inBegin; i < inEnd; ++i) {
@@ -40,7 +40,7 @@ void sumVelocityDifferencesListed(const EffectContext& inCtx, const Weight& inWe
 
 template <class F, class Weight, class Out>
 void sumVelocityDifferences(const EffectContext& inCtx, const Weight& inWeight, const Out& inOut) {
-  if (inCtx.neighbours.listed.pairs) return sumVelocityDifferencesListed<simd::FloatP>(inCtx, inWeight, inOut);
+  if (inCtx.neighbours.pairList.pairs) return sumVelocityDifferencesListed<simd::FloatP>(inCtx, inWeight, inOut);
   const FluidView& v = inCtx.view;
   inCtx.pool.parallelFor(v.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     CellGather<F, 4> gather(inCtx.neighbours.grid, v.x, v.y, v.z, {v.vol, v.vx, v.vy, v.vz});

@@ -81,7 +81,7 @@ inline constexpr uint32_t kListBlock = 256;
 /// that list (no candidate tests, no kernel on non-neighbours).
 struct NeighbourSource {
   const CellGrid& grid;
-  ListedPairs listed{};
+  ListedPairs pairList{};  ///< empty unless the step vouches that it matches the positions and velocities
 };
 
 }  // namespace sph
