@@ -14,8 +14,10 @@
 // unrelaxed Jacobi stable (with signed increments it diverges on a 20-layer tank at omega = 1 and even
 // 0.7, measured). Both solves keep their pressure per particle (persistent columns, so the sort moves them)
 // and start the next step from half of it where the fluid is compressed: the warm start of B&K 2017
-// sec. 4.3. That pressure, and the step it was solved for, is the only state kept between calls; what the
-// divergence solve hands to the density solve of the same step travels in DivergenceOutcome.
+// sec. 4.3. Between steps the solver keeps only those pressures and the steps they were solved for.
+// Within a step, the pair list that computeDensityAndFactor builds serves both solves (and, through
+// listedPairs(), the force effects in between), and what the divergence solve hands to the density solve
+// travels in DivergenceOutcome.
 //
 // A scene that uses WCSPH never creates this solver, so it pays neither its columns nor its passes.
 #pragma once
