@@ -45,10 +45,13 @@ Errors checkScene(const SceneDesc& inScene) {
     errors.push_back("scene: fluid spacing and rest_density must be > 0 and support_factor >= 1");
   if (!isValidGamma(inScene.solver.gamma))
     errors.push_back("scene: solver gamma must be an integer in " + std::to_string(kMinGamma) + ".." + std::to_string(kMaxGamma));
-  for (std::size_t k = 0; k < inScene.emitters.size(); ++k)
-    if (inScene.emitters[k].collider >= int(inScene.colliders.size()))
-      errors.push_back("scene: /emitters/" + std::to_string(k) + "/collider: no collider " +
-                       std::to_string(inScene.emitters[k].collider));
+  for (std::size_t k = 0; k < inScene.emitters.size(); ++k) {
+    const EmitterDesc& e = inScene.emitters[k];
+    if (e.collider >= int(inScene.colliders.size()))
+      errors.push_back("scene: /emitters/" + std::to_string(k) + "/collider: no collider " + std::to_string(e.collider));
+    if (const std::string problem = emitterProblem(e.radius, e.rate, e.volume, f.spacing); !problem.empty())
+      errors.push_back("scene: /emitters/" + std::to_string(k) + ": " + problem);
+  }
   return errors;
 }
 

@@ -22,6 +22,7 @@ add_executable(sph_tests
   effects_test.cpp
   stl_loader_test.cpp
   probes_test.cpp
+  frame_writer_test.cpp
 )
 target_link_libraries(sph_tests PRIVATE sph_solver GTest::gtest GTest::gtest_main)
 target_compile_definitions(sph_tests PRIVATE SPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -33,23 +34,39 @@ gtest_discover_tests(sph_tests TEST_FILTER "*Heavy*" TEST_SUFFIX ".heavy" PROPER
 # only, not again under the sanitizers (which take ten to twenty times as long).
 gtest_discover_tests(sph_tests TEST_FILTER "*Slow*" TEST_SUFFIX ".slow" PROPERTIES LABELS slow DISCOVERY_TIMEOUT 60)
 
-# The command-line runner: help, bad flags and bad scenes give clear messages and exit status 2.
-add_test(NAME cli.help COMMAND teapour --help)
-set_tests_properties(cli.help PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "Usage:")
-add_test(NAME cli.unknown_option COMMAND teapour run ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --fast)
-set_tests_properties(cli.unknown_option PROPERTIES LABELS fast WILL_FAIL TRUE)
-add_test(NAME cli.unknown_option_message COMMAND teapour run ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --fast)
-set_tests_properties(cli.unknown_option_message PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "not expected: --fast")
-add_test(NAME cli.bad_threads COMMAND teapour run ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --threads -3)
-set_tests_properties(cli.bad_threads PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "--threads: Value -3 not in range 0 to 1024")
-add_test(NAME cli.check_bad_scene COMMAND teapour check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_many.json)
-set_tests_properties(cli.check_bad_scene PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "bad_many.json: /solver/cfl")
-add_test(NAME cli.check_good_scene COMMAND teapour check ${PROJECT_SOURCE_DIR}/scenes/dam_break.json)
-set_tests_properties(cli.check_good_scene PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "dam_break.json: OK")
-# A short real run: writes frames and the CSV, exits 0.
-add_test(NAME cli.run_short COMMAND teapour run ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_tank.json
-         --duration 0.05 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_run)
-set_tests_properties(cli.run_short PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "ms per step:  pose bodies [0-9.]+  sort")
+# The command-line runner: help, bad flags and bad scenes give clear messages and exit status 2; a run
+# writes its files and exits 0; an output folder it cannot use is exit status 3. Each test checks the exit
+# status and the output together (run_expect.cmake), and the runs the files they must write.
+set(SPH_EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/run_expect.cmake)
+function(sph_expect_test inName inLabel inStatus inMatch)
+  cmake_parse_arguments(X "" "FILE" "COMMAND" ${ARGN})
+  set(file_arg)
+  if(X_FILE)
+    set(file_arg -DFILE=${X_FILE})
+  endif()
+  string(JOIN "|" command ${X_COMMAND})
+  add_test(NAME ${inName} COMMAND ${CMAKE_COMMAND} "-DCOMMAND=${command}" -DSTATUS=${inStatus} "-DMATCH=${inMatch}"
+           ${file_arg} -P ${SPH_EXPECT})
+  set_tests_properties(${inName} PROPERTIES LABELS ${inLabel})
+endfunction()
+set(SCENES ${PROJECT_SOURCE_DIR}/scenes)
+set(DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+sph_expect_test(cli.help fast 0 "Usage: teapour" COMMAND $<TARGET_FILE:teapour> --help)
+sph_expect_test(cli.unknown_option fast 2 "not expected: --fast" COMMAND $<TARGET_FILE:teapour> run ${SCENES}/dam_break.json --fast)
+sph_expect_test(cli.bad_threads fast 2 "--threads: Value -3 not in range 0 to 1024"
+                COMMAND $<TARGET_FILE:teapour> run ${SCENES}/dam_break.json --threads -3)
+sph_expect_test(cli.check_bad_scene fast 2 "bad_many.json: /solver/cfl" COMMAND $<TARGET_FILE:teapour> check ${DATA}/bad_many.json)
+sph_expect_test(cli.check_good_scene fast 0 "dam_break.json: OK" COMMAND $<TARGET_FILE:teapour> check ${SCENES}/dam_break.json)
+# A short real run: writes frames and the CSV, exits 0, prints every stage.
+sph_expect_test(cli.run_short fast 0 "ms per step:  pose bodies [0-9.]+  sort" FILE ${CMAKE_CURRENT_BINARY_DIR}/cli_run/stats.csv
+                COMMAND $<TARGET_FILE:teapour> run ${SCENES}/hydrostatic_tank.json --duration 0.05 --quiet
+                        --out ${CMAKE_CURRENT_BINARY_DIR}/cli_run)
+# An output folder that is a file: nothing is run, exit status 3.
+sph_expect_test(cli.output_not_a_folder fast 3 "exists and is not a folder; choose another --out"
+                COMMAND $<TARGET_FILE:teapour> run ${SCENES}/hydrostatic_tank.json --duration 0.01 --quiet --out /dev/null)
+# A mesh collider whose STL is missing: the run stops before simulating and names the resolved path.
+sph_expect_test(cli.missing_mesh fast 2 "does_not_exist.stl: cannot open the STL file"
+                COMMAND $<TARGET_FILE:teapour> run ${DATA}/mesh_missing_file.json --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_missing_mesh)
 
 # GL tests: real rendering on Mesa, headless EGL and a GLFW window under Xvfb (tools/test.sh runs ctest
 # under xvfb-run; without a display the window test fails, it never skips).
@@ -60,25 +77,21 @@ if(SPH_BUILD_RENDER)
                                                     SPH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
   gtest_discover_tests(sph_render_tests PROPERTIES LABELS "gl" DISCOVERY_TIMEOUT 60)
   # The two programs end to end: headless frames (EGL) and the viewer in a window (needs the X server).
-  add_test(NAME gl.render_frames COMMAND teapour_render ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_tank.json
-           --duration 0.2 --fps 10 --width 160 --height 120 --no-mp4 --out ${CMAKE_CURRENT_BINARY_DIR}/gl_frames)
-  set_tests_properties(gl.render_frames PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "GL errors: 0")
-  add_test(NAME gl.viewer_window COMMAND teapour_view ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_tank.json
-           --quit-after 2 --screenshot ${CMAKE_CURRENT_BINARY_DIR}/viewer.png)
-  set_tests_properties(gl.viewer_window PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "viewer.png")
-  add_test(NAME gl.render_spheres_frames COMMAND teapour_render ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_tank.json
-           --look spheres --duration 0.1 --fps 10 --width 160 --height 120 --no-mp4 --out ${CMAKE_CURRENT_BINARY_DIR}/gl_sphere_frames)
-  set_tests_properties(gl.render_spheres_frames PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "GL errors: 0")
-  add_test(NAME gl.render_bad_quality COMMAND teapour_render ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --quality ultra)
-  set_tests_properties(gl.render_bad_quality PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "--quality: ultra not in {offline,realtime}")
-  add_test(NAME gl.render_bad_option COMMAND teapour_render ${PROJECT_SOURCE_DIR}/scenes/dam_break.json --width 3)
-  set_tests_properties(gl.render_bad_option PROPERTIES LABELS gl PASS_REGULAR_EXPRESSION "--width: Value 3 not in range 16 to 8192")
+  sph_expect_test(gl.render_frames gl 0 "GL errors: 0" FILE ${CMAKE_CURRENT_BINARY_DIR}/gl_frames/frame_00002.png
+                  COMMAND $<TARGET_FILE:teapour_render> ${SCENES}/hydrostatic_tank.json --duration 0.2 --fps 10 --width 160
+                          --height 120 --no-mp4 --out ${CMAKE_CURRENT_BINARY_DIR}/gl_frames)
+  sph_expect_test(gl.viewer_window gl 0 "viewer.png" FILE ${CMAKE_CURRENT_BINARY_DIR}/viewer.png
+                  COMMAND $<TARGET_FILE:teapour_view> ${SCENES}/hydrostatic_tank.json --quit-after 2
+                          --screenshot ${CMAKE_CURRENT_BINARY_DIR}/viewer.png)
+  sph_expect_test(gl.render_spheres_frames gl 0 "GL errors: 0" FILE ${CMAKE_CURRENT_BINARY_DIR}/gl_sphere_frames/frame_00001.png
+                  COMMAND $<TARGET_FILE:teapour_render> ${SCENES}/hydrostatic_tank.json --look spheres --duration 0.1 --fps 10
+                          --width 160 --height 120 --no-mp4 --out ${CMAKE_CURRENT_BINARY_DIR}/gl_sphere_frames)
+  sph_expect_test(gl.render_bad_quality gl 2 "--quality: ultra not in {offline,realtime}"
+                  COMMAND $<TARGET_FILE:teapour_render> ${SCENES}/dam_break.json --quality ultra)
+  sph_expect_test(gl.render_bad_option gl 2 "--width: Value 3 not in range 16 to 8192"
+                  COMMAND $<TARGET_FILE:teapour_render> ${SCENES}/dam_break.json --width 3)
 endif()
 
-# A mesh collider whose STL is missing: the run stops before simulating and names the resolved path.
-add_test(NAME cli.missing_mesh COMMAND teapour run ${CMAKE_CURRENT_SOURCE_DIR}/data/mesh_missing_file.json --quiet
-         --out ${CMAKE_CURRENT_BINARY_DIR}/cli_missing_mesh)
-set_tests_properties(cli.missing_mesh PROPERTIES LABELS fast PASS_REGULAR_EXPRESSION "does_not_exist.stl: cannot open the STL file")
 
 # Include boundaries (tools/check_includes.py): the tree has no crossing, and the check catches each kind
 # in a fixture tree of deliberately wrong includes (tests/data/include_boundaries/).

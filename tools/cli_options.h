@@ -11,8 +11,11 @@
 
 namespace sph::cli {
 
-/// Exit status of a program given bad input (a flag, a scene, a file).
-inline constexpr int kBadInput = 2;
+/// Exit statuses, the same in every program (each program's --help and the README list them).
+inline constexpr int kSuccess = 0;
+inline constexpr int kNonFinite = 1;      ///< the simulation reached non-finite values (or, for the GL programs, GL trouble)
+inline constexpr int kBadInput = 2;       ///< a flag, a scene or a file it names is wrong; nothing was run
+inline constexpr int kOutputFailure = 3;  ///< a file could not be written (a full disk, a folder it may not write)
 
 /// What every program reads from its command line.
 struct CommonOptions {

@@ -6,8 +6,10 @@
 //
 // A run writes DIR/frame_00000.ply ... (binary little-endian PLY: position, velocity, density, pressure,
 // id) and DIR/stats.csv (one row per frame, plus the scene's probes), shows a progress bar with ETA on
-// stderr, and prints the milliseconds per step of every stage at the end (StageTimes::kStages).
-// Exit status: 0 done, 1 runtime trouble (non-finite state), 2 bad input.
+// stderr, and prints the milliseconds per step of every stage at the end (StageTimes::kStages). A run
+// simulates exactly the scene's duration (its last frame may be shorter) and first removes the frames and
+// stats.csv that an earlier run left in DIR. Exit status: 0 done, 1 non-finite state, 2 bad input, 3 a
+// file could not be written.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -31,9 +33,9 @@ struct RunOptions {
   bool noPly = false, quiet = false;
 };
 
-int fail(const std::string& inMsg) {
+int fail(const std::string& inMsg, int inStatus = sph::cli::kBadInput) {
   std::fprintf(stderr, "teapour: %s\n", inMsg.c_str());
-  return sph::cli::kBadInput;
+  return inStatus;
 }
 
 void progress(double inFraction, double inElapsed, double inSimTime) {
@@ -62,28 +64,29 @@ int runFrames(sph::World& ioWorld, const RunOptions& inOptions, const std::strin
   const sph::SceneDesc& s = ioWorld.scene();
   sph::StatsCsv csv;
   if (s.output.csv) {
-    if (auto opened = csv.open(inOutDir + "/stats.csv", s.probes); !opened) return fail(opened.message());
+    if (auto opened = csv.open(inOutDir + "/stats.csv", s.probes); !opened)
+      return fail(opened.message(), sph::cli::kOutputFailure);
   }
-  const int frames = std::max(1, static_cast<int>(std::lround(s.duration * s.frameRate)));
+  const sph::FrameTimes times{s.duration, s.frameRate};
+  const int frames = times.count();
   const auto start = std::chrono::steady_clock::now();
   uint32_t flags = 0, nonFinite = 0;
   uint64_t capped = 0;
-  auto writeFrame = [&](int inFrame) -> bool {
-    if (s.output.csv) csv.write(ioWorld.stats(), sph::measureProbes(s, ioWorld.particles()));
+  auto writeFrame = [&](int inFrame) -> sph::Result<bool> {
+    if (s.output.csv)
+      if (auto w = csv.write(ioWorld.stats(), sph::measureProbes(s, ioWorld.particles())); !w) return w;
     if (inOptions.noPly || !s.output.ply || inFrame % s.output.every != 0) return true;
     char name[64];
     std::snprintf(name, sizeof name, "/frame_%05d.ply", inFrame);
-    auto w = sph::writePly(inOutDir + name, ioWorld.particles());
-    if (!w) std::fputs(w.message().c_str(), stderr);
-    return bool(w);
+    return sph::writePly(inOutDir + name, ioWorld.particles());
   };
-  if (!writeFrame(0)) return 1;
+  if (auto w = writeFrame(0); !w) return fail(w.message(), sph::cli::kOutputFailure);
   for (int frame = 1; frame <= frames; ++frame) {
-    const sph::StepStatus st = ioWorld.advanceTo(double(frame) / s.frameRate);
+    const sph::StepStatus st = ioWorld.advanceTo(times.time(frame));
     flags |= st.flags;
     nonFinite += st.nonFinite;
     capped += (st.flags & sph::kDtCapped) ? 1 : 0;
-    if (!writeFrame(frame)) return 1;
+    if (auto w = writeFrame(frame); !w) return fail(w.message(), sph::cli::kOutputFailure);
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!inOptions.quiet) progress(double(frame) / frames, elapsed, ioWorld.time());
   }
@@ -98,9 +101,9 @@ int runFrames(sph::World& ioWorld, const RunOptions& inOptions, const std::strin
   std::printf("output: %s/\n", inOutDir.c_str());
   if (flags & sph::kNonFinite) {
     std::fprintf(stderr, "teapour: %u particles had non-finite state; the scene is unstable (lower cfl)\n", nonFinite);
-    return 1;
+    return sph::cli::kNonFinite;
   }
-  return 0;
+  return sph::cli::kSuccess;
 }
 
 /// Loads and creates the scene's world; returns null after printing the errors.
@@ -130,7 +133,8 @@ std::unique_ptr<sph::World> load(const sph::cli::CommonOptions& inOptions) {
 
 int main(int argc, char** argv) {
   CLI::App app{"teapour: runs an SPH scene headless, or checks it.\n"
-               "exit status: 0 success, 1 the simulation reported non-finite values, 2 bad input",
+               "exit status: 0 success, 1 the simulation reported non-finite values, 2 bad input (nothing run),\n"
+               "3 a file could not be written",
                "teapour"};
   app.require_subcommand(1);
   RunOptions run;
@@ -154,8 +158,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<sph::World> world = load(run.common);
   if (!world) return sph::cli::kBadInput;
   const std::string outDir = run.out.empty() ? "out/" + world->scene().name : run.out;
-  std::error_code ec;
-  std::filesystem::create_directories(outDir, ec);
-  if (ec) return fail(outDir + ": cannot create the output folder (" + ec.message() + ")");
+  auto prepared = sph::prepareOutputFolder(outDir, {"frame_", "stats"}, {".ply", ".ply.tmp", ".csv"});
+  if (!prepared) return fail(prepared.message(), sph::cli::kOutputFailure);
+  if (prepared.value() > 0) std::printf("%s: removed %d files of an earlier run\n", outDir.c_str(), prepared.value());
   return runFrames(*world, run, outDir);
 }

@@ -11,6 +11,7 @@
 
 #include "capture/frame_capture.h"
 #include "cli_options.h"
+#include "io/frame_writer.h"
 #include "io/scene_loader.h"
 #include "particles/particle_store.h"
 #include "scene/scene_renderer.h"
@@ -27,9 +28,9 @@ struct Options {
   int look = 1, quality = 0, mode = 0, colour = 0;  // indices into the choices below
 };
 
-int fail(const std::string& inMsg) {
+int fail(const std::string& inMsg, int inStatus = sph::cli::kBadInput) {
   std::fprintf(stderr, "teapour_render: %s\n", inMsg.c_str());
-  return sph::cli::kBadInput;
+  return inStatus;
 }
 
 void addOptions(CLI::App& ioApp, Options& ioO) {
@@ -82,15 +83,19 @@ int renderFrames(sph::World& ioWorld, const Options& inO, const sph::gl::ViewOpt
   if (outDir.empty()) outDir = "out/" + s.name + "_frames";
   const std::string mp4Path = mp4 && sph::gl::haveFfmpeg() ? outDir + "/" + s.name + ".mp4" : "";
   sph::gl::FrameCapture capture;
-  if (auto ok = capture.open(outDir, width, height, s.frameRate, mp4Path); !ok) return fail(ok.message());
+  auto prepared = sph::prepareOutputFolder(outDir, {"frame_", s.name}, {".png", ".png.tmp", ".mp4"});
+  if (!prepared) return fail(prepared.message(), sph::cli::kOutputFailure);
+  if (prepared.value() > 0) std::printf("%s: removed %d files of an earlier run\n", outDir.c_str(), prepared.value());
+  if (auto ok = capture.open(outDir, width, height, s.frameRate, mp4Path); !ok) return fail(ok.message(), sph::cli::kOutputFailure);
   std::printf("%s: %u particles, %dx%d, %s\n", s.name.c_str(), ioWorld.particles().size(), width, height,
               ctx.value()->description().c_str());
-  const int frames = std::max(1, int(std::lround(s.duration * s.frameRate)));
+  const sph::FrameTimes times{s.duration, s.frameRate};
+  const int frames = times.count();
   const sph::gl::OrbitCamera camera = renderer.value()->defaultCamera();
   const auto start = std::chrono::steady_clock::now();
   double renderMs = 0;
   for (int f = 0; f <= frames; ++f) {
-    if (f > 0) ioWorld.advanceTo(double(f) / s.frameRate);
+    if (f > 0) ioWorld.advanceTo(times.time(f));
     renderer.value()->updatePoses(ioWorld.primitives());
     const auto r0 = std::chrono::steady_clock::now();
     char text[128];
@@ -99,7 +104,7 @@ int renderFrames(sph::World& ioWorld, const Options& inO, const sph::gl::ViewOpt
                              overlay ? text : "");
     const sph::gl::Image img = sph::gl::readFramebuffer(ctx.value()->framebuffer(), width, height);
     renderMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - r0).count();
-    if (auto ok = capture.write(img, f); !ok) return fail(ok.message());
+    if (auto ok = capture.write(img, f); !ok) return fail(ok.message(), sph::cli::kOutputFailure);
     std::fprintf(stderr, "\rframe %d/%d", f, frames);
   }
   std::fputc('\n', stderr);
@@ -120,7 +125,8 @@ int main(int argc, char** argv) {
   // glibc's heap trimming makes Mesa's llvmpipe several times slower on large draws; keep freed memory.
   mallopt(M_TRIM_THRESHOLD, 512 * 1024 * 1024);
   CLI::App app{"teapour_render: renders a scene headless (EGL) to DIR/frame_NNNNN.png and DIR/<name>.mp4 when\n"
-               "ffmpeg is on the PATH. exit status: 0 done, 1 GL trouble, 2 bad input",
+               "ffmpeg is on the PATH. exit status: 0 done, 1 GL trouble, 2 bad input (nothing run), 3 a file\n"
+               "could not be written",
                "teapour_render"};
   Options o;
   addOptions(app, o);

@@ -4,9 +4,12 @@
 
 #include "probes/probes.h"
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <vector>
 
 namespace sph {
@@ -48,6 +51,7 @@ StatsCsv::~StatsCsv() {
 }
 
 Result<bool> StatsCsv::open(const std::string& inPath, const std::vector<ProbeType>& inProbes) {
+  m_path = inPath;
   m_file = std::fopen(inPath.c_str(), "w");
   if (m_file == nullptr) return Errors{inPath + ": cannot write (" + std::strerror(errno) + "); check --out"};
   std::fprintf(m_file,
@@ -58,15 +62,52 @@ Result<bool> StatsCsv::open(const std::string& inPath, const std::vector<ProbeTy
   return true;
 }
 
-void StatsCsv::write(const FrameStats& inS, const std::vector<float>& inProbes) {
-  if (m_file == nullptr) return;
+Result<bool> StatsCsv::write(const FrameStats& inS, const std::vector<float>& inProbes) {
+  if (m_file == nullptr) return true;
   std::fprintf(m_file, "%.6f,%u,%.9g,%.6g,%.6g,%.6g,%.6g,%llu,%llu,%llu", inS.time, inS.particles,
                inS.kineticEnergy, inS.maxDensityError, inS.meanDensityError, inS.maxSpeed, inS.dt,
                static_cast<unsigned long long>(inS.steps), static_cast<unsigned long long>(inS.densityIterations),
                static_cast<unsigned long long>(inS.divergenceIterations));
   for (float v : inProbes) std::fprintf(m_file, ",%.6g", v);
   std::fputc('\n', m_file);
-  std::fflush(m_file);
+  // Each row reaches the file before the next frame is simulated, so a failed write (a full disk) stops
+  // the run at the frame it lost instead of at the end.
+  if (std::fflush(m_file) != 0 || std::ferror(m_file))
+    return Errors{m_path + ": write failed (" + std::strerror(errno) + "); is the disk full?"};
+  return true;
+}
+
+int FrameTimes::count() const {
+  // The small slack keeps a duration that is a whole number of frames (0.1 s at 30 fps is 3.0000000000000004
+  // frames in double) from gaining a sliver of a frame.
+  return std::max(1, static_cast<int>(std::ceil(duration * rate - 1e-6)));
+}
+
+double FrameTimes::time(int inFrame) const { return std::min(double(inFrame) / rate, duration); }
+
+Result<int> prepareOutputFolder(const std::string& inDir, const std::vector<std::string>& inPrefixes,
+                                const std::vector<std::string>& inSuffixes) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(inDir, ec) && !fs::is_directory(inDir, ec))
+    return Errors{inDir + ": exists and is not a folder; choose another --out"};
+  fs::create_directories(inDir, ec);
+  if (ec) return Errors{inDir + ": cannot create the output folder (" + ec.message() + ")"};
+  int removed = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(inDir, ec)) {
+    if (!e.is_regular_file(ec)) continue;
+    const std::string name = e.path().filename().string();
+    const auto starts = [&](const std::string& inP) { return name.rfind(inP, 0) == 0; };
+    const auto ends = [&](const std::string& inS) {
+      return name.size() >= inS.size() && name.compare(name.size() - inS.size(), inS.size(), inS) == 0;
+    };
+    if (!std::any_of(inPrefixes.begin(), inPrefixes.end(), starts) || !std::any_of(inSuffixes.begin(), inSuffixes.end(), ends))
+      continue;
+    if (!fs::remove(e.path(), ec)) return Errors{e.path().string() + ": cannot remove the earlier run's file (" + ec.message() + ")"};
+    ++removed;
+  }
+  if (ec) return Errors{inDir + ": cannot list the output folder (" + ec.message() + ")"};
+  return removed;
 }
 
 }  // namespace sph

@@ -265,7 +265,7 @@ void readMotion(Reader& ioR, const Json& inJ, const std::string& inPath, MotionD
   }
 }
 
-void readEmitters(Reader& ioR, const Json& inJ, std::size_t inColliders, std::vector<EmitterDesc>& outE) {
+void readEmitters(Reader& ioR, const Json& inJ, std::size_t inColliders, float inSpacing, std::vector<EmitterDesc>& outE) {
   if (!inJ.is_array()) {
     ioR.error("/emitters", "expected an array of emitters, found " + typeName(inJ));
     return;
@@ -288,6 +288,8 @@ void readEmitters(Reader& ioR, const Json& inJ, std::size_t inColliders, std::ve
     ioR.number(inJ[k], "start_angle", p, e.startAngle, -3600, 3600);
     ioR.number(inJ[k], "full_angle", p, e.fullAngle, -3600, 3600);
     ioR.number(inJ[k], "volume", p, e.volume, 1e-9, 1e3, true, "total volume to emit in m^3");
+    if (const std::string problem = emitterProblem(e.radius, e.rate, e.volume, inSpacing); !problem.empty())
+      ioR.error(p, problem);
     outE.push_back(e);
   }
 }
@@ -431,6 +433,9 @@ Result<SceneDesc> parseScene(const std::string& inText, const std::string& inFil
                             "colliders", "effects", "emitters", "output", "camera", "probes"}))
     return r.errors;
   r.string(root, "name", "", s.name);
+  if (!isValidSceneName(s.name))
+    r.error("/name", "expected letters, digits, '_', '-' or '.' (not first), at most 100 characters: the name is "
+                     "the output folder out/<name>; found \"" + s.name + "\"");
   r.number(root, "duration", "", s.duration, 1e-6, 1e5, true, "simulated seconds");
   r.number(root, "frame_rate", "", s.frameRate, 1e-3, 1e4);
   r.vec3(root, "gravity", "", s.gravity, false, 1e4);
@@ -443,7 +448,7 @@ Result<SceneDesc> parseScene(const std::string& inText, const std::string& inFil
   const std::string sceneDir = slash == std::string::npos ? std::string(".") : inFileName.substr(0, slash);
   if (root.contains("colliders")) readColliders(r, root["colliders"], s.fluid.spacing, sceneDir, s.colliders);
   if (root.contains("effects")) readEffects(r, root["effects"], s.effects);
-  if (root.contains("emitters")) readEmitters(r, root["emitters"], s.colliders.size(), s.emitters);
+  if (root.contains("emitters")) readEmitters(r, root["emitters"], s.colliders.size(), s.fluid.spacing, s.emitters);
   if (!root.contains("blocks") && !root.contains("emitters"))
     r.error("/blocks", "missing: a scene needs at least one fluid block (or an emitter)");
   if (root.contains("output")) {
