@@ -157,6 +157,8 @@ float World::Impl::dfsphTimeStep(float inMaxDt, float inStable, StepStatus& ioSt
   const SolverDesc& s = m_scene.solver;
   ioStatus.stableDt = inStable;
   if (s.maxTimeStep > inStable) ioStatus.flags |= kDtCapped;
+  // The minimum step wins over stability, and says so.
+  if (inStable < s.minTimeStep) ioStatus.flags |= kDtBelowMinimum;
   float dt = std::max(std::min({inStable, s.maxTimeStep, inMaxDt}), std::min(s.minTimeStep, inMaxDt));
   // No sliver before a frame time: when the step would leave less than half of itself to go, take half
   // of what remains now instead (both halves are shorter than dt, so still stable). The density solve

@@ -114,7 +114,8 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
 
 Result<bool> World::Impl::fillBlocks(float inMass, float& outTopZ, float& outLowZ, float& outMaxV) {
   const float s = m_scene.fluid.spacing;
-  for (const BlockDesc& b : m_scene.blocks) {
+  for (std::size_t blockIndex = 0; blockIndex < m_scene.blocks.size(); ++blockIndex) {
+    const BlockDesc& b = m_scene.blocks[blockIndex];
     const uint32_t nx = latticeCount(b.min.x, b.max.x, s), ny = latticeCount(b.min.y, b.max.y, s),
                    nz = latticeCount(b.min.z, b.max.z, s);
     const uint64_t total = uint64_t(nx) * ny * nz;
@@ -144,6 +145,17 @@ Result<bool> World::Impl::fillBlocks(float inMass, float& outTopZ, float& outLow
           const Vec3 q{b.min.x + (float(i) + 0.5f) * s, b.min.y + (float(j) + 0.5f) * s, b.min.z + (float(k) + 0.5f) * s};
           if (keep(q)) points.push_back(q);
         }
+    // Fluid that starts inside a solid would be flung out at the first step (145 m/s from rest,
+    // measured): refuse it, with the fix.
+    for (std::size_t k = 0; k < m_prims.size(); ++k) {
+      const auto inside = std::count_if(points.begin(), points.end(), [&](const Vec3& inP) {
+        return m_prims[k].distanceOnly(inP.x, inP.y, inP.z) < 0.0f;
+      });
+      if (inside > 0)
+        return Errors{"scene: /blocks/" + std::to_string(blockIndex) + ": " + std::to_string(inside) + " of its " +
+                      std::to_string(points.size()) + " particles start inside /colliders/" + std::to_string(k) +
+                      "; move or shrink the block, or set \"clear_of_walls\": true"};
+    }
     uint32_t first = m_store.append(static_cast<uint32_t>(points.size()));
     for (const Vec3& q : points) {
       m_store.floats(ParticleStore::kPosX)[first] = q.x;

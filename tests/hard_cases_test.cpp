@@ -181,6 +181,36 @@ TEST_P(HardCase, TwoWorldsCoexistInOneProcess) {
   EXPECT_NE(a->supportRadius(), b->supportRadius());
 }
 
+// Fluid placed inside a solid is refused with the block, the collider and the fix, not flung out.
+TEST_P(HardCase, FluidInsideASolidIsRefused) {
+  SceneDesc scene = test::blockScene({-0.05f, -0.05f, -0.05f}, {0.05f, 0.05f, 0.05f}, 0.02f);
+  ColliderDesc ball;
+  ball.type = ColliderType::Sphere;
+  ball.center = {0, 0, 0};
+  ball.radius = 0.03f;
+  scene.colliders.push_back(ball);
+  auto created = World::create(with(scene), 1);
+  ASSERT_FALSE(created.ok());
+  // The 5^3 lattice at 0, +-2, +-4 cm: inside the 3 cm ball are the centre, its 6 face neighbours and the
+  // 12 at (+-2, +-2, 0) cm and permutations (|x|^2 = 8 < 9 cm^2), 19 in all.
+  EXPECT_NE(created.message().find("/blocks/0: 19 of its 125 particles start inside /colliders/0; move or shrink the block"),
+            std::string::npos)
+      << created.message();
+  scene.blocks[0].clearOfWalls = true;
+  EXPECT_TRUE(World::create(with(scene), 1).ok());
+}
+
+// A minimum step above the stable one is held, and reported as such by both solvers.
+TEST_P(HardCase, AMinimumStepAboveTheStableOneIsReported) {
+  SceneDesc scene = damBreak(0.02f);
+  scene.solver.minTimeStep = 0.02f;
+  scene.solver.maxTimeStep = 0.05f;
+  auto w = make(scene);
+  const StepStatus s = w->step(0.05f);
+  EXPECT_TRUE(s.flags & kDtBelowMinimum) << "stable " << s.stableDt << " s, taken " << s.dt << " s";
+  EXPECT_LT(s.stableDt, 0.02f);
+  EXPECT_GE(s.dt, 0.02f);
+}
 
 INSTANTIATE_TEST_SUITE_P(Solvers, HardCase, ::testing::Values(SolverType::Wcsph, SolverType::Dfsph),
                          [](const auto& inInfo) { return inInfo.param == SolverType::Wcsph ? "Wcsph" : "Dfsph"; });
