@@ -9,6 +9,7 @@ kPackages=(
   libgtest-dev libbenchmark-dev
   libglfw3-dev python3-glad libegl-dev libgl-dev libstb-dev libglm-dev
   xvfb xauth libgl1-mesa-dri libegl-mesa0 libglx-mesa0 ffmpeg gnuplot-nox
+  clang-14 libclang-rt-14-dev python3
 )
 
 missing=()

@@ -16,7 +16,7 @@
 #include <filesystem>
 #include <string>
 
-#include "cli_options.h"
+#include "teapour_cli.h"
 #include "io/frame_writer.h"
 #include "io/scene_loader.h"
 #include "particles/particle_store.h"
@@ -27,11 +27,7 @@
 
 namespace {
 
-struct RunOptions {
-  sph::cli::CommonOptions common;
-  std::string out;
-  bool noPly = false, quiet = false;
-};
+using sph::cli::RunOptions;
 
 int fail(const std::string& inMsg, int inStatus = sph::cli::kBadInput) {
   std::fprintf(stderr, "teapour: %s\n", inMsg.c_str());
@@ -132,29 +128,14 @@ std::unique_ptr<sph::World> load(const sph::cli::CommonOptions& inOptions) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"teapour: runs an SPH scene headless, or checks it.\n"
-               "exit status: 0 success, 1 the simulation reported non-finite values, 2 bad input (nothing run),\n"
-               "3 a file could not be written",
-               "teapour"};
-  app.require_subcommand(1);
-  RunOptions run;
-  CLI::App* runCmd = app.add_subcommand("run", "simulate the scene; writes DIR/frame_NNNNN.ply and DIR/stats.csv");
-  sph::cli::addScene(*runCmd, run.common);
-  runCmd->add_option("--out", run.out, "output folder, created if missing (default out/<scene name>)");
-  sph::cli::addThreads(*runCmd, run.common);
-  sph::cli::addDuration(*runCmd, run.common);
-  runCmd->add_flag("--no-ply", run.noPly, "write only stats.csv");
-  runCmd->add_flag("--quiet", run.quiet, "no progress bar");
-  sph::cli::CommonOptions check;
-  CLI::App* checkCmd = app.add_subcommand("check", "load and validate the scene, print every problem, run nothing");
-  sph::cli::addScene(*checkCmd, check);
-  if (const int status = sph::cli::parse(app, argc, argv); status >= 0) return status;
-
-  if (checkCmd->parsed()) {
-    if (!load(check)) return sph::cli::kBadInput;
-    std::printf("%s: OK\n", check.scene.c_str());
-    return 0;
+  const auto cl = sph::cli::makeTeapourCommandLine();
+  if (const int status = sph::cli::parse(cl->app, argc, argv); status >= 0) return status;
+  if (cl->check->parsed()) {
+    if (!load(cl->checkOptions)) return sph::cli::kBadInput;
+    std::printf("%s: OK\n", cl->checkOptions.scene.c_str());
+    return sph::cli::kSuccess;
   }
+  const RunOptions& run = cl->runOptions;
   std::unique_ptr<sph::World> world = load(run.common);
   if (!world) return sph::cli::kBadInput;
   const std::string outDir = run.out.empty() ? "out/" + world->scene().name : run.out;

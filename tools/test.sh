@@ -3,7 +3,8 @@
 #   1. install missing Debian packages
 #   2. Release build + every test (ctest)
 #   3. ASan + UBSan build + every test but the Release-only "slow" ones
-#   4. benchmark smoke: every benchmark for a few iterations, table printed, JSON kept in build/bench-smoke/
+#   4. fuzzing: libFuzzer on the scene loader, the STL loader and the command line, 60 s each (tools/fuzz.sh)
+#   5. benchmark smoke: every benchmark for a few iterations, table printed, JSON kept in build/bench-smoke/
 # Exits non-zero if any stage fails; each stage's closing summary is printed. The GL tests render for real
 # on Mesa: headless ones through EGL, window ones under the Xvfb server that xvfb-run starts here.
 set -uo pipefail
@@ -30,6 +31,9 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSPH_SANITIZE=addres
 echo "test: sanitizer pass runs every test but the Release-only slow ones: $(cd build && ctest -N -L slow | grep -c 'Test #') slow test(s)"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j"$jobs" -LE "gl|slow") || status=1
 (cd build-asan && ASAN_OPTIONS=detect_leaks=0 "${xvfb[@]}" ctest --output-on-failure -j"$jobs" -L gl) || status=1
+
+stage "fuzzing (Clang 14 + ASan + UBSan, 60 s per target from the committed seed corpora)"
+tools/fuzz.sh 60 || status=1
 
 stage "benchmark smoke (a few iterations each; Mesa/2-core figures, not the PROFILING.md protocol)"
 mkdir -p build/bench-smoke

@@ -75,7 +75,7 @@ class MeshSdf {
 
   Vec3 m_origin;
   Vec3 m_hi;  ///< the last node, m_origin + (n - 1) m_cell per axis
-  float m_cell = 1.0f, m_invCell = 1.0f, m_band = 0.0f, m_normalReach = 0.0f, m_offset = 0.0f, m_lipschitz = 0.0f, m_jump = 0.0f;
+  float m_cell = 1.0f, m_invCell = 1.0f, m_band = 0.0f, m_normalReach = 0.0f, m_lipschitz = 0.0f, m_jump = 0.0f;
   int m_nx = 0, m_ny = 0, m_nz = 0;
   std::vector<float> m_d;  ///< distance per node
   std::vector<Vec3> m_n;   ///< the distance's gradient per node, by central differences

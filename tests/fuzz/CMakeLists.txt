@@ -1,0 +1,14 @@
+# libFuzzer targets (SPH_FUZZ, Clang): each links libFuzzer's main; the library they call is built with
+# -fsanitize=fuzzer-no-link, so its branches count as coverage. tools/fuzz.sh runs them from the seed
+# corpora in corpus/ for a fixed time.
+add_executable(fuzz_scene fuzz_scene.cpp)
+target_link_libraries(fuzz_scene PRIVATE sph_solver)
+add_executable(fuzz_stl fuzz_stl.cpp)
+target_link_libraries(fuzz_stl PRIVATE sph_solver)
+find_package(CLI11 REQUIRED)
+add_executable(fuzz_cli fuzz_cli.cpp)
+target_link_libraries(fuzz_cli PRIVATE sph_options CLI11::CLI11)
+target_include_directories(fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/tools)
+foreach(t fuzz_scene fuzz_stl fuzz_cli)
+  target_link_options(${t} PRIVATE -fsanitize=fuzzer)
+endforeach()
