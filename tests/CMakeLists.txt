@@ -51,6 +51,7 @@ function(sph_expect_test inName inLabel inStatus inMatch)
 endfunction()
 set(SCENES ${PROJECT_SOURCE_DIR}/scenes)
 set(DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+if(SPH_BUILD_TOOLS)
 sph_expect_test(cli.help fast 0 "Usage: teapour" COMMAND $<TARGET_FILE:teapour> --help)
 sph_expect_test(cli.unknown_option fast 2 "not expected: --fast" COMMAND $<TARGET_FILE:teapour> run ${SCENES}/dam_break.json --fast)
 sph_expect_test(cli.bad_threads fast 2 "--threads: Value -3 not in range 0 to 1024"
@@ -67,6 +68,8 @@ sph_expect_test(cli.output_not_a_folder fast 3 "exists and is not a folder; choo
 # A mesh collider whose STL is missing: the run stops before simulating and names the resolved path.
 sph_expect_test(cli.missing_mesh fast 2 "does_not_exist.stl: cannot open the STL file"
                 COMMAND $<TARGET_FILE:teapour> run ${DATA}/mesh_missing_file.json --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/cli_missing_mesh)
+
+endif()
 
 # GL tests: real rendering on Mesa, headless EGL and a GLFW window under Xvfb (tools/test.sh runs ctest
 # under xvfb-run; without a display the window test fails, it never skips).
@@ -90,6 +93,11 @@ if(SPH_BUILD_RENDER)
                   COMMAND $<TARGET_FILE:teapour_render> ${SCENES}/dam_break.json --quality ultra)
   sph_expect_test(gl.render_bad_option gl 2 "--width: Value 3 not in range 16 to 8192"
                   COMMAND $<TARGET_FILE:teapour_render> ${SCENES}/dam_break.json --width 3)
+  # The largest size at the offline preset (16384^2 rendered, ~22 GiB of targets) is refused before the
+  # first frame, with the fix: by the GL's size limit or, on a machine of 24 GiB, by memory.
+  sph_expect_test(gl.render_too_large gl 2 "8192x8192 at 2x2 supersampling needs"
+                  COMMAND $<TARGET_FILE:teapour_render> ${SCENES}/dam_break.json --width 8192 --height 8192 --no-mp4
+                          --out ${CMAKE_CURRENT_BINARY_DIR}/gl_too_large)
 endif()
 
 

@@ -2,6 +2,7 @@
 // resolution and frame rate, and to an MP4 when ffmpeg is installed. `teapour_render --help` lists the
 // flags (CLI11, tools/cli_options.h).
 #include <malloc.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -61,6 +62,31 @@ sph::gl::ViewOptions viewOf(const Options& inO) {
   return view;
 }
 
+/// Refuses, before the first frame, an image size the GL or the memory cannot give. The tea look renders
+/// at supersample x the output size into 90 bytes of targets per rendered pixel: the 4x multisampled scene
+/// (RGBA16F + depth32, 48), its resolve (12), the composite (8), and the fluid's depth (8), thickness (6)
+/// and two smoothing buffers (8). llvmpipe holds them in main memory.
+sph::Result<bool> checkTargetSize(const Options& inO, const sph::gl::ViewOptions& inView) {
+  GLint maxTexture = 0, maxRenderbuffer = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxTexture);
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &maxRenderbuffer);
+  const int ss = inView.look == sph::gl::Look::Tea ? inView.quality.supersample : 1;
+  const int limit = std::min(maxTexture, maxRenderbuffer);
+  const std::string size = std::to_string(inO.width) + "x" + std::to_string(inO.height);
+  if (inO.width * ss > limit || inO.height * ss > limit)
+    return sph::Errors{"--width/--height: " + size + " at " + std::to_string(ss) + "x" + std::to_string(ss) +
+                       " supersampling needs " + std::to_string(inO.width * ss) + "x" + std::to_string(inO.height * ss) +
+                       " targets; this GL's limit is " + std::to_string(limit) + "; lower the size or use --quality realtime"};
+  const double bytes = 90.0 * double(inO.width) * inO.height * ss * ss;
+  const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+  if (memory > 0 && bytes > 0.5 * memory)
+    return sph::Errors{"--width/--height: " + size + " at " + std::to_string(ss) + "x" + std::to_string(ss) +
+                       " supersampling needs about " + std::to_string(int(bytes / 1073741824.0)) +
+                       " GiB of render targets, more than half of this machine's " +
+                       std::to_string(int(memory / 1073741824.0)) + " GiB; lower the size or use --quality realtime"};
+  return true;
+}
+
 /// Renders every frame of the world's scene; returns the exit status.
 int renderFrames(sph::World& ioWorld, const Options& inO, const sph::gl::ViewOptions& inView) {
   const int width = inO.width, height = inO.height;
@@ -72,6 +98,7 @@ int renderFrames(sph::World& ioWorld, const Options& inO, const sph::gl::ViewOpt
     std::fputs(ctx.message().c_str(), stderr);
     return 1;
   }
+  if (auto fits = checkTargetSize(inO, view); !fits) return fail(fits.message());
   auto renderer = sph::gl::SceneRenderer::create(ioWorld);
   if (!renderer) {
     std::fputs(renderer.message().c_str(), stderr);
