@@ -98,7 +98,17 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
   if (auto filled = w.fillBlocks(mass, topZ, lowZ, maxV); !filled) return filled.errors();
   w.m_cs = w.chooseSpeedOfSound(topZ, lowZ, maxV);
   w.m_nextId = w.m_store.size();
-  for (const EmitterDesc& e : inScene.emitters) w.m_emitters.emplace_back(e, f.spacing, mass);
+  for (std::size_t k = 0; k < inScene.emitters.size(); ++k) {
+    const EmitterDesc& e = inScene.emitters[k];
+    const Emitter& emitter = w.m_emitters.emplace_back(e, f.spacing, mass);
+    // A disc that lies wholly inside a solid would never emit: say so instead of running without fluid.
+    const Primitive* body = e.collider >= 0 ? &w.m_prims[e.collider] : nullptr;
+    if (emitter.clearPointsAtStart(body, w.m_prims, 0.5f * f.spacing) == 0)
+      errors.push_back("scene: /emitters/" + std::to_string(k) + ": all " + std::to_string(emitter.layerPoints()) +
+                       " points of its disc lie within s/2 of a solid at t = 0; move the disc into the open (or"
+                       " into the spout's channel) or shrink its radius");
+  }
+  if (!errors.empty()) return errors;
   if (inScene.solver.type == SolverType::Dfsph) {
     // A full neighbourhood: the particles of a cubic lattice within h, (4/3) pi (h / s)^3.
     const float expected = 4.18879f * f.supportFactor * f.supportFactor * f.supportFactor;

@@ -200,6 +200,29 @@ TEST_P(HardCase, FluidInsideASolidIsRefused) {
   EXPECT_TRUE(World::create(with(scene), 1).ok());
 }
 
+// An emitter whose disc lies wholly inside a solid would never emit: refused, not run without fluid.
+TEST_P(HardCase, AnEmitterInsideASolidIsRefused) {
+  SceneDesc scene = test::blockScene({0.5f, 0.5f, 0.5f}, {0.52f, 0.52f, 0.52f}, 0.02f);
+  ColliderDesc ball;
+  ball.type = ColliderType::Sphere;
+  ball.center = {0, 0, 0};
+  ball.radius = 0.1f;
+  scene.colliders.push_back(ball);
+  EmitterDesc e;
+  e.position = {0, 0, 0.02f};
+  e.radius = 0.03f;
+  e.rate = 1e-5f;
+  e.volume = 1e-5f;
+  scene.emitters.push_back(e);
+  auto created = World::create(with(scene), 1);
+  ASSERT_FALSE(created.ok());
+  EXPECT_NE(created.message().find("/emitters/0: all "), std::string::npos) << created.message();
+  EXPECT_NE(created.message().find("lie within s/2 of a solid at t = 0"), std::string::npos) << created.message();
+  // Above the ball it emits.
+  scene.emitters[0].position = {0, 0, 0.3f};
+  EXPECT_TRUE(World::create(with(scene), 1).ok());
+}
+
 // A minimum step above the stable one is held, and reported as such by both solvers.
 TEST_P(HardCase, AMinimumStepAboveTheStableOneIsReported) {
   SceneDesc scene = damBreak(0.02f);

@@ -20,6 +20,46 @@ Emitter::Emitter(const EmitterDesc& inDesc, float inSpacing, float inMass)
   m_area = float(m_u.size()) * inSpacing * inSpacing;
 }
 
+Emitter::Disc Emitter::discAt(const Primitive* inBody) const {
+  // The disc in the world: through the body's pose when it has one.
+  Disc disc;
+  disc.centre = m_desc.position;
+  disc.direction = normalize(m_desc.direction);
+  if (inBody != nullptr) {
+    const Vec3 p = m_desc.position, d = disc.direction;
+    disc.centre = inBody->origin + inBody->rx * p.x + inBody->ry * p.y + inBody->rz * p.z;
+    disc.direction = normalize(inBody->rx * d.x + inBody->ry * d.y + inBody->rz * d.z);
+    disc.bodyVelocity = inBody->velocityAt(disc.centre);
+  }
+  const Vec3 d = disc.direction;
+  disc.e1 = normalize(std::abs(d.z) < 0.9f ? Vec3{-d.y, d.x, 0} : Vec3{0, -d.z, d.y});
+  const Vec3 e1 = disc.e1;
+  disc.e2 = {d.y * e1.z - d.z * e1.y, d.z * e1.x - d.x * e1.z, d.x * e1.y - d.y * e1.x};
+  return disc;
+}
+
+void Emitter::clearLayer(const Disc& inDisc, float inAlong, const std::vector<Primitive>& inPrims, float inRadius,
+                         std::vector<Vec3>& outLayer) const {
+  // Without the points that would start inside a wall (they would be pushed out with a jolt).
+  const Vec3 base = inDisc.centre + inDisc.direction * inAlong;
+  outLayer.clear();
+  for (std::size_t k = 0; k < m_u.size(); ++k) {
+    const Vec3 p = base + inDisc.e1 * m_u[k] + inDisc.e2 * m_v[k];
+    bool clear = true;
+    for (const Primitive& prim : inPrims) {
+      Vec3 n;
+      clear = clear && prim.distance(p.x, p.y, p.z, n) >= inRadius;
+    }
+    if (clear) outLayer.push_back(p);
+  }
+}
+
+uint32_t Emitter::clearPointsAtStart(const Primitive* inBody, const std::vector<Primitive>& inPrims, float inRadius) const {
+  std::vector<Vec3> layer;
+  clearLayer(discAt(inBody), 0.0f, inPrims, inRadius, layer);
+  return static_cast<uint32_t>(layer.size());
+}
+
 float Emitter::flowAt(float inAngleDeg) const {
   if (m_desc.fullAngle <= m_desc.startAngle) return m_desc.rate;
   const float f = (inAngleDeg - m_desc.startAngle) / (m_desc.fullAngle - m_desc.startAngle);
@@ -36,34 +76,15 @@ uint32_t Emitter::emit(double inT, float inDt, const Primitive* inBody, const Co
     return 0;
   }
   const float speed = exitSpeed(flow);
-  // The disc in the world: through the body's pose when it has one.
-  Vec3 c = m_desc.position, d = normalize(m_desc.direction);
-  Vec3 bodyVel;
-  if (inBody != nullptr) {
-    c = inBody->origin + inBody->rx * m_desc.position.x + inBody->ry * m_desc.position.y + inBody->rz * m_desc.position.z;
-    d = normalize(inBody->rx * d.x + inBody->ry * d.y + inBody->rz * d.z);
-    bodyVel = inBody->velocityAt(c);
-  }
-  const Vec3 e1 = normalize(std::abs(d.z) < 0.9f ? Vec3{-d.y, d.x, 0} : Vec3{0, -d.z, d.y});
-  const Vec3 e2{d.y * e1.z - d.z * e1.y, d.z * e1.x - d.x * e1.z, d.x * e1.y - d.y * e1.x};
+  const Disc disc = discAt(inBody);
+  const Vec3 d = disc.direction, bodyVel = disc.bodyVelocity;
   m_travelled += speed * inDt;
   uint32_t added = 0;
   std::vector<Vec3> layer;
   while (m_travelled >= m_spacing && m_emitted < m_desc.volume) {
     m_travelled -= m_spacing;
-    // This layer left the disc m_travelled ago: place it that far along the exit direction, without the
-    // points that would start inside a wall (they would be pushed out with a jolt).
-    const Vec3 base = c + d * m_travelled;
-    layer.clear();
-    for (std::size_t k = 0; k < m_u.size(); ++k) {
-      const Vec3 p = base + e1 * m_u[k] + e2 * m_v[k];
-      bool clear = true;
-      for (const Primitive& prim : inPrims) {
-        Vec3 n;
-        clear = clear && prim.distance(p.x, p.y, p.z, n) >= inRadius;
-      }
-      if (clear) layer.push_back(p);
-    }
+    // This layer left the disc m_travelled ago: place it that far along the exit direction.
+    clearLayer(disc, m_travelled, inPrims, inRadius, layer);
     const uint32_t perLayer = static_cast<uint32_t>(layer.size());
     if (perLayer == 0) break;
     const uint32_t first = ioStore.append(perLayer);

@@ -27,10 +27,23 @@ class Emitter {
   /// Flow [m^3/s] and exit speed [m/s] at a motion angle.
   float flowAt(float inAngleDeg) const;
   float exitSpeed(float inFlow) const { return m_area > 0.0f ? inFlow / m_area : 0.0f; }
+  /// How many of the disc's lattice points lie clear of every solid (by inRadius) at the body's current
+  /// pose: zero means the emitter would never emit (World::create refuses it).
+  uint32_t clearPointsAtStart(const Primitive* inBody, const std::vector<Primitive>& inPrims, float inRadius) const;
+  uint32_t layerPoints() const { return static_cast<uint32_t>(m_u.size()); }
   double emittedVolume() const { return m_emitted; }
   uint64_t emittedParticles() const { return m_count; }
 
  private:
+  /// The disc in the world: centre, exit direction, its plane's axes and the body's velocity there.
+  struct Disc {
+    Vec3 centre, direction, e1, e2, bodyVelocity;
+  };
+  Disc discAt(const Primitive* inBody) const;
+  /// The layer's points inAlong past the disc, without those closer than inRadius to a solid.
+  void clearLayer(const Disc& inDisc, float inAlong, const std::vector<Primitive>& inPrims, float inRadius,
+                  std::vector<Vec3>& outLayer) const;
+
   EmitterDesc m_desc;
   float m_spacing, m_mass, m_area;
   std::vector<float> m_u, m_v;  // lattice points of one layer in the disc's plane
