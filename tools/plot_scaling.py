@@ -48,6 +48,17 @@ def series(results):
     return cost, memory
 
 
+def plot_command(tmp, prefix, curves):
+    """A gnuplot `plot` of every curve ({label: [(x, y)]}), each written to a data file in tmp."""
+    plots = []
+    for k, (label, pts) in enumerate(sorted(curves.items())):
+        path = os.path.join(tmp, f"{prefix}{k}.dat")
+        with open(path, "w") as f:
+            f.writelines(f"{n} {v}\n" for n, v in pts)
+        plots.append(f"'{path}' using 1:2 with linespoints title '{label}'")
+    return "plot " + ", ".join(plots)
+
+
 def plot(cost, memory, out):
     with tempfile.TemporaryDirectory() as tmp:
         script = [
@@ -62,23 +73,11 @@ def plot(cost, memory, out):
             "set ylabel 'ns per particle-step (min of repetitions)'",
             "set title 'Cost per particle-step'",
         ]
-        plots = []
-        for k, (label, pts) in enumerate(sorted(cost.items())):
-            path = os.path.join(tmp, f"c{k}.dat")
-            with open(path, "w") as f:
-                f.writelines(f"{n} {v}\n" for n, v in pts)
-            plots.append(f"'{path}' using 1:2 with linespoints title '{label}'")
-        script.append("plot " + ", ".join(plots))
+        script.append(plot_command(tmp, "c", cost))
         script += ["unset logscale y", "set yrange [0:*]", "set ylabel 'bytes per particle (heap)'",
                    "set title 'Memory per particle'"]
-        plots = []
-        for k, (label, pts) in enumerate(sorted(memory.items())):
-            path = os.path.join(tmp, f"m{k}.dat")
-            with open(path, "w") as f:
-                f.writelines(f"{n} {v}\n" for n, v in pts)
-            plots.append(f"'{path}' using 1:2 with linespoints title '{label}'")
-        if plots:
-            script.append("plot " + ", ".join(plots))
+        if memory:
+            script.append(plot_command(tmp, "m", memory))
         script.append("unset multiplot")
         subprocess.run(["gnuplot"], input="\n".join(script), text=True, check=True)
 

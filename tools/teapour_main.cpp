@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <string>
 
+#include "load_scene.h"
 #include "teapour_cli.h"
 #include "io/frame_writer.h"
 #include "io/scene_loader.h"
@@ -104,13 +105,8 @@ int runFrames(sph::World& ioWorld, const RunOptions& inOptions, const std::strin
 
 /// Loads and creates the scene's world; returns null after printing the errors.
 std::unique_ptr<sph::World> load(const sph::cli::CommonOptions& inOptions) {
-  auto scene = sph::loadScene(inOptions.scene);
-  if (!scene) {
-    std::fputs(scene.message().c_str(), stderr);
-    return nullptr;
-  }
-  for (const std::string& w : scene.value().warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  if (inOptions.duration > 0) scene.value().duration = static_cast<float>(inOptions.duration);
+  std::optional<sph::SceneDesc> scene = sph::cli::loadSceneOrReport(inOptions);
+  if (!scene) return nullptr;
   auto created = sph::World::create(scene.value(), inOptions.threads);
   if (!created) {
     std::fputs(created.message().c_str(), stderr);

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "capture/frame_capture.h"
-#include "cli_options.h"
+#include "load_scene.h"
 #include "io/frame_writer.h"
 #include "io/scene_loader.h"
 #include "particles/particle_store.h"
@@ -158,13 +158,8 @@ int main(int argc, char** argv) {
   Options o;
   addOptions(app, o);
   if (const int status = sph::cli::parse(app, argc, argv); status >= 0) return status;
-  auto scene = sph::loadScene(o.common.scene);
-  if (!scene) {
-    std::fputs(scene.message().c_str(), stderr);
-    return sph::cli::kBadInput;
-  }
-  for (const std::string& w : scene.value().warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  if (o.common.duration > 0) scene.value().duration = float(o.common.duration);
+  std::optional<sph::SceneDesc> scene = sph::cli::loadSceneOrReport(o.common);
+  if (!scene) return sph::cli::kBadInput;
   if (o.fps > 0) scene.value().frameRate = float(o.fps);
   auto world = sph::World::create(scene.value(), o.common.threads);
   if (!world) {

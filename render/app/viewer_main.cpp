@@ -18,7 +18,7 @@
 #include <thread>
 
 #include "capture/frame_capture.h"
-#include "cli_options.h"
+#include "load_scene.h"
 #include "io/scene_loader.h"
 #include "particles/particle_store.h"
 #include "core/parallel.h"
@@ -278,12 +278,8 @@ int main(int argc, char** argv) {
   ViewerOptions o;
   addOptions(app, o);
   if (const int status = sph::cli::parse(app, argc, argv); status >= 0) return status;
-  auto scene = sph::loadScene(o.common.scene);
-  if (!scene) {
-    std::fputs(scene.message().c_str(), stderr);
-    return sph::cli::kBadInput;
-  }
-  for (const std::string& w : scene.value().warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  std::optional<sph::SceneDesc> scene = sph::cli::loadSceneOrReport(o.common);
+  if (!scene) return sph::cli::kBadInput;
   auto probe = sph::World::create(scene.value(), 1);  // validates the scene once, for the camera and colliders
   if (!probe) {
     std::fputs(probe.message().c_str(), stderr);
