@@ -156,8 +156,8 @@ Result<bool> World::Impl::fillBlocks(float inMass, float& outTopZ, float& outLow
           if (keep(q)) points.push_back(q);
         }
     // Fluid that starts inside a solid would be flung out at the first step (145 m/s from rest,
-    // measured): refuse it, with the fix.
-    for (std::size_t k = 0; k < m_prims.size(); ++k) {
+    // measured): refuse it, with the fix. A block clear of walls has dropped those points already.
+    for (std::size_t k = 0; k < m_prims.size() && !b.clearOfWalls; ++k) {
       const auto inside = std::count_if(points.begin(), points.end(), [&](const Vec3& inP) {
         return m_prims[k].distanceOnly(inP.x, inP.y, inP.z) < 0.0f;
       });

@@ -214,25 +214,8 @@ TEST(Tableware, OpenPotLetsTeaFromTheBodyIntoTheSpout) {
   expectBodyFacesOutward(open);
 }
 
-// A block of tea [lo, hi] at 2.5 mm in the committed teacup on the table (DFSPH, the pour's viscosity).
-SceneDesc teaInTheCup(Vec3 inLo, Vec3 inHi) {
-  SceneDesc scene = test::blockScene(inLo, inHi, 0.0025f);
-  scene.solver.type = SolverType::Dfsph;
-  scene.solver.maxTimeStep = 0.002f;
-  ColliderDesc cup;
-  cup.type = ColliderType::Mesh;
-  cup.file = SPH_SCENES_DIR "/meshes/teacup.stl";
-  cup.thickness = 0.0025f;
-  scene.colliders.push_back(cup);
-  scene.colliders.push_back(test::ground(0.0f));
-  std::vector<std::string> warnings;
-  EXPECT_TRUE(loadMeshes(scene.colliders, warnings).ok());
-  scene.effects.push_back({"viscosity", {{"nu", 1e-4f}}});
-  return scene;
-}
-
 TEST(MeshCollider, FluidDroppedIntoTheTeacupStaysInIt) {
-  auto w = test::make(teaInTheCup({-0.02f, -0.02f, 0.012f}, {0.02f, 0.02f, 0.042f}));
+  auto w = test::make(test::teaInTheCup({-0.02f, -0.02f, 0.012f}, {0.02f, 0.02f, 0.042f}));
   ASSERT_TRUE(w);
   const uint32_t n = w->particles().size();
   const double budget = test::energyBudget(*w, 0.0f);
@@ -264,7 +247,7 @@ TEST(MeshCollider, FluidDroppedIntoTheTeacupStaysInIt) {
 // distance half a cell apart, 3.2 % with the nodes' gradients blended (two cells wide, as MeshSdf does);
 // AVX2 build, measured.
 TEST(MeshColliderSlow, TeaAtRestInTheCupHasNoCompressedFloorRing) {
-  SceneDesc scene = teaInTheCup({-0.02f, -0.02f, 0.0075f}, {0.02f, 0.02f, 0.045f});
+  SceneDesc scene = test::teaInTheCup({-0.02f, -0.02f, 0.0075f}, {0.02f, 0.02f, 0.045f});
   scene.colliders[0].friction = 0.05f;  // the cup as the pour places it
   scene.colliders[0].rotationDegrees = 90.0f;
   auto w = test::make(scene);

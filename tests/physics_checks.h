@@ -13,6 +13,7 @@
 #include "effects/effect.h"
 #include "emitters/emitter.h"
 #include "grid/cell_grid.h"
+#include "io/stl_loader.h"
 #include "particles/particle_store.h"
 #include "sph/world.h"
 #include "test_scenes.h"
@@ -58,6 +59,23 @@ inline double energyBudget(const World& inW, float inFloorZ) {
     e += m * g * (s.floats(ParticleStore::kPosZ)[i] - inFloorZ) + 0.5 * m * (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]);
   }
   return e;
+}
+
+// A block of tea [lo, hi] at 2.5 mm in the committed teacup on the table (DFSPH, the pour's viscosity).
+inline SceneDesc teaInTheCup(Vec3 inLo, Vec3 inHi) {
+  SceneDesc scene = test::blockScene(inLo, inHi, 0.0025f);
+  scene.solver.type = SolverType::Dfsph;
+  scene.solver.maxTimeStep = 0.002f;
+  ColliderDesc cup;
+  cup.type = ColliderType::Mesh;
+  cup.file = SPH_SCENES_DIR "/meshes/teacup.stl";
+  cup.thickness = 0.0025f;
+  scene.colliders.push_back(cup);
+  scene.colliders.push_back(test::ground(0.0f));
+  std::vector<std::string> warnings;
+  EXPECT_TRUE(loadMeshes(scene.colliders, warnings).ok());
+  scene.effects.push_back({"viscosity", {{"nu", 1e-4f}}});
+  return scene;
 }
 
 inline SceneDesc damBreak(float inSpacing) {

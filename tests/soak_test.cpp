@@ -8,7 +8,6 @@
 
 #include <cmath>
 
-#include "io/stl_loader.h"
 #include "physics_checks.h"
 
 namespace sph {
@@ -19,8 +18,8 @@ std::size_t heapInUse() {
   return m.uordblks + m.hblkhd;
 }
 
-/// How many particles are not inside the teacup (above its 6 mm floor, below its 61 mm rim, within its
-/// 38 mm inner radius).
+/// How many particles have left the teacup: beyond its outer wall (43 mm from its axis: 38 mm inside at
+/// the rim, 3 mm of porcelain, a 2 mm margin) or above its 61 mm rim.
 uint32_t outsideTheCup(const World& inW) {
   const ParticleStore& s = inW.particles();
   uint32_t outside = 0;
@@ -35,23 +34,12 @@ uint32_t outsideTheCup(const World& inW) {
 TEST(SoakSlow, TeaAtRestInTheCupForAMinute) {
   // The pour's fluid settings in the pour's cup: a 4 x 4 x 1.25 cm block of tea on its floor, low
   // enough that its first slump cannot climb the 4 cm of wall above it, then left alone.
-  SceneDesc scene = test::blockScene({-0.02f, -0.02f, 0.0075f}, {0.02f, 0.02f, 0.02f}, 0.0025f);
-  scene.solver.type = SolverType::Dfsph;
+  SceneDesc scene = test::teaInTheCup({-0.02f, -0.02f, 0.0075f}, {0.02f, 0.02f, 0.02f});
   scene.solver.densityTolerance = 0.005f;
   scene.solver.divergenceMaxIterations = 1;
   scene.solver.cfl = 0.4f;
-  scene.solver.maxTimeStep = 0.002f;
-  ColliderDesc cup;
-  cup.type = ColliderType::Mesh;
-  cup.file = SPH_SCENES_DIR "/meshes/teacup.stl";
-  cup.thickness = 0.0025f;
-  cup.friction = 0.05f;
-  cup.rotationDegrees = 90.0f;
-  scene.colliders.push_back(cup);
-  scene.colliders.push_back(test::ground(0.0f));
-  std::vector<std::string> warnings;
-  ASSERT_TRUE(loadMeshes(scene.colliders, warnings).ok());
-  scene.effects.push_back({"viscosity", {{"nu", 1e-4f}}});
+  scene.colliders[0].friction = 0.05f;  // the cup as the pour places it
+  scene.colliders[0].rotationDegrees = 90.0f;
   auto w = test::make(scene);
   ASSERT_TRUE(w);
   const uint32_t n = w->particles().size();

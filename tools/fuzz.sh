@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # libFuzzer on the scene loader, the STL loader (binary and ASCII) and teapour's command line, each for a
 # fixed time (default 60 s; tools/fuzz.sh SECONDS), built with Clang 14 under AddressSanitizer +
-# UndefinedBehaviorSanitizer in build-fuzz/. Each target starts from a copy of its committed seed corpus
+# UndefinedBehaviorSanitizer in build-fuzz/. Each target starts from a copy of its committed starting inputs
 # (tests/fuzz/corpus/<target>/), so the run does not change the tree. A crash, a hang (10 s) or a leak
 # leaves its input as build-fuzz/crash_<target>-* and fails the run: turn it into a fixture in tests/data/
 # with the message it must produce. Prints executions and coverage per target.

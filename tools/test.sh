@@ -32,7 +32,7 @@ echo "test: sanitizer pass runs every test but the Release-only slow ones: $(cd 
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j"$jobs" -LE "gl|slow") || status=1
 (cd build-asan && ASAN_OPTIONS=detect_leaks=0 "${xvfb[@]}" ctest --output-on-failure -j"$jobs" -L gl) || status=1
 
-stage "fuzzing (Clang 14 + ASan + UBSan, 60 s per target from the committed seed corpora)"
+stage "fuzzing (Clang 14 + ASan + UBSan, 60 s per target from the committed starting inputs)"
 tools/fuzz.sh 60 || status=1
 
 stage "benchmark smoke (a few iterations each; Mesa/2-core figures, not the PROFILING.md protocol)"

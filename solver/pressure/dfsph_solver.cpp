@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 #include <vector>
 
 #include "core/assert.h"
@@ -270,8 +269,6 @@ DivergenceOutcome DfsphSolver::divergence(const DfsphContext& inCtx, ParticleSto
       }
     });
     passes.pressureVelocity(delta, inDt);
-  } else {
-    m_lastDivergenceDt = inDt;
   }
   out.report = jacobi<true>(passes, ioStore, inDt, pressure, inDeferLast);
   out.fluidShareCurrent = true;

@@ -1,5 +1,5 @@
 # libFuzzer targets (SPH_FUZZ, Clang): each links libFuzzer's main; the library they call is built with
-# -fsanitize=fuzzer-no-link, so its branches count as coverage. tools/fuzz.sh runs them from the seed
+# -fsanitize=fuzzer-no-link, so its branches count as coverage. tools/fuzz.sh runs them from the starting
 # corpora in corpus/ for a fixed time.
 add_executable(fuzz_scene fuzz_scene.cpp)
 target_link_libraries(fuzz_scene PRIVATE sph_solver)
