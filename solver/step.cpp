@@ -104,14 +104,14 @@ void World::Impl::computeForcesPass() {
 
 void World::Impl::applyForceEffects(const NeighbourSource& inNeighbours, bool inSkipFused) {
   const FluidView v = view();
-  const EffectContext ctx{m_pool, v, m_scene.fluid.kernel, m_h, 0.0f, inNeighbours};
+  const EffectContext ctx{m_pool, v, m_scene.fluid.kernel, m_h, 0.0f, inNeighbours, m_time, m_prims, m_wallTable};
   for (const auto& e : m_effects)
     if (e->stage() == EffectStage::Forces && !(inSkipFused && e->needs().viscosityNu > 0.0f)) e->apply(ctx);
 }
 
 void World::Impl::applyVelocityEffects(float inDt) {
   const FluidView v = view();
-  const EffectContext ctx{m_pool, v, m_scene.fluid.kernel, m_h, inDt, NeighbourSource{m_grid}};
+  const EffectContext ctx{m_pool, v, m_scene.fluid.kernel, m_h, inDt, NeighbourSource{m_grid}, m_time, m_prims, m_wallTable};
   for (const auto& e : m_effects)
     if (e->stage() == EffectStage::Velocity) e->apply(ctx);
 }
@@ -220,8 +220,12 @@ void World::Impl::poseBodies(double inT) {
 void World::Impl::emitPass(float inDt) {
   for (std::size_t k = 0; k < m_emitters.size(); ++k) {
     const int body = m_scene.emitters[k].collider;
+    const uint32_t first = m_store.size();
     m_emitters[k].emit(m_time, inDt, body >= 0 ? &m_prims[body] : nullptr, body >= 0 ? &m_scene.colliders[body] : nullptr,
                        m_prims, 0.5f * m_scene.fluid.spacing, m_store, m_nextId);
+    if (m_store.size() > first)
+      for (const auto& e : m_effects)
+        e->particlesAdded(m_store, first, m_store.size() - first, m_scene.emitters[k].temperature);
   }
 }
 

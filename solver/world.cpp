@@ -28,6 +28,11 @@ const CellGrid& World::grid() const { return m_impl->m_grid; }
 const std::vector<Primitive>& World::primitives() const { return m_impl->m_prims; }
 const std::vector<Emitter>& World::emitters() const { return m_impl->m_emitters; }
 const std::vector<std::unique_ptr<Effect>>& World::effects() const { return m_impl->m_effects; }
+const AirField* World::airField() const {
+  for (const auto& e : m_impl->m_effects)
+    if (const AirField* f = e->airField()) return f;
+  return nullptr;
+}
 const StageTimes& World::stageTimes() const { return m_impl->m_times; }
 void World::resetStageTimes() { m_impl->m_times = StageTimes{}; }
 float World::supportRadius() const { return m_impl->m_h; }
@@ -107,7 +112,8 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
   if (!w.m_prims.empty()) w.m_wallTable = WallKernelTable(f.kernel, w.m_h, f.spacing);
   Errors errors;
   for (std::size_t k = 0; k < inScene.effects.size(); ++k) {
-    auto effect = createEffect(inScene.effects[k], w.m_store, "scene: /effects/" + std::to_string(k));
+    const EffectSetup setup{w.m_store, inScene, w.m_prims, w.m_h, w.m_effects};
+    auto effect = createEffect(inScene.effects[k], setup, "scene: /effects/" + std::to_string(k));
     if (effect) w.m_effects.push_back(std::move(effect.value()));
     else errors.insert(errors.end(), effect.errors().begin(), effect.errors().end());
   }
@@ -190,6 +196,7 @@ Result<bool> World::Impl::fillBlocks(float inMass, float& outTopZ, float& outLow
                       "; move or shrink the block, or set \"clear_of_walls\": true"};
     }
     uint32_t first = m_store.append(static_cast<uint32_t>(points.size()));
+    const uint32_t blockFirst = first;
     for (const Vec3& q : points) {
       m_store.floats(ParticleStore::kPosX)[first] = q.x;
       m_store.floats(ParticleStore::kPosY)[first] = q.y;
@@ -201,6 +208,7 @@ Result<bool> World::Impl::fillBlocks(float inMass, float& outTopZ, float& outLow
       m_store.uints(ParticleStore::kId)[first] = first;
       ++first;
     }
+    for (const auto& e : m_effects) e->particlesAdded(m_store, blockFirst, first - blockFirst, b.temperature);
     outTopZ = std::max(outTopZ, b.max.z);
     outLowZ = std::min(outLowZ, b.min.z);
     outMaxV = std::max(outMaxV, length(b.velocity));

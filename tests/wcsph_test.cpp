@@ -89,9 +89,11 @@ TEST(Wcsph, DensityAndForcePassesAtWidthWEqualWidth1) {
   // The viscosity fused into the force pass equals the stand-alone effect pass.
   const std::vector<float> azFused(v.az, v.az + v.n), axFused(v.ax, v.ax + v.n);
   computePressureAcc<simd::FloatW>(w->pool(), grid, k, walls, scene.gravity, 0.0f, v);
-  auto visc = createEffect({"viscosity", {{"nu", 0.01f}}}, s, "test");
+  const std::vector<std::unique_ptr<Effect>> none;
+  const EffectSetup setup{s, w->scene(), w->primitives(), w->supportRadius(), none};
+  auto visc = createEffect({"viscosity", {{"nu", 0.01f}}}, setup, "test");
   ASSERT_TRUE(visc.ok());
-  visc.value()->apply(EffectContext{w->pool(), v, KernelType::CubicSpline, w->supportRadius(), 0.0f, NeighbourSource{grid}});
+  visc.value()->apply(EffectContext{w->pool(), v, KernelType::CubicSpline, w->supportRadius(), 0.0f, NeighbourSource{grid}, 0.0, w->primitives(), table});
   for (uint32_t i = 0; i < v.n; ++i) {
     ASSERT_NEAR(v.az[i], azFused[i], 1e-4f * maxAz) << i;
     ASSERT_NEAR(v.ax[i], axFused[i], 1e-4f * maxAz) << i;

@@ -21,6 +21,10 @@
 
 namespace sph {
 
+struct AirField;
+struct Primitive;
+class WallKernelTable;
+
 /// Where in the step an effect runs.
 enum class EffectStage : uint8_t {
   Forces,    ///< after the pressure force: adds to the acceleration columns
@@ -35,6 +39,19 @@ struct EffectContext {
   float h;
   float dt;
   NeighbourSource neighbours;  ///< the grid, and a pair list where the step has one that matches the state
+  double time;                 ///< simulated time at the start of the step [s]
+  const std::vector<Primitive>& prims;  ///< the solids, posed for the start of the step (collider k is prims[k])
+  const WallKernelTable& wallTable;     ///< the walls' kernel fraction (empty without solids)
+};
+
+/// What an effect may read when it is created.
+struct EffectSetup {
+  ParticleStore& store;                 ///< where it registers its columns
+  const SceneDesc& scene;
+  const std::vector<Primitive>& prims;  ///< the solids at their t = 0 pose
+  float h;                              ///< support radius [m]
+  /// The effects listed before this one (an effect that builds on another finds its columns in store).
+  const std::vector<std::unique_ptr<class Effect>>& earlier;
 };
 
 /// What an effect reads beyond its own particle, declared so that the step decides how to serve it.
@@ -65,6 +82,11 @@ class Effect {
   virtual std::vector<uint8_t> state() const { return {}; }
   virtual bool validState(std::span<const uint8_t> inBytes) const { return inBytes.empty(); }
   virtual void setState(std::span<const uint8_t>) {}
+  /// Particles [inFirst, inFirst + inCount) were just added by a block or an emitter whose fluid is at
+  /// inTemperature [deg C]: an effect with columns of its own sets their starting values.
+  virtual void particlesAdded(ParticleStore&, uint32_t /*inFirst*/, uint32_t /*inCount*/, float /*inTemperature*/) {}
+  /// A field on a grid that the effect simulates and renderers draw (the steam's air), or nullptr.
+  virtual const AirField* airField() const { return nullptr; }
 };
 
 /// One parameter of an effect, declared once for the loader, the docs and the error messages.
@@ -79,18 +101,23 @@ struct EffectInfo {
   const char* type;
   const char* description;
   std::vector<EffectParam> params;
-  std::unique_ptr<Effect> (*create)(const std::vector<float>& inValues, ParticleStore& ioStore);
+  Result<std::unique_ptr<Effect>> (*create)(const std::vector<float>& inValues, const EffectSetup& inSetup);
 };
 
 /// Every effect teapour has, in a fixed order.
 const std::vector<EffectInfo>& effectRegistry();
 /// The entry for a type name, or nullptr.
 const EffectInfo* findEffect(std::string_view inType);
-/// Creates the effect a scene asked for; inWhere prefixes error messages (e.g. "scene.json: /effects/1").
-Result<std::unique_ptr<Effect>> createEffect(const EffectDesc& inDesc, ParticleStore& ioStore,
+/// The parameter values of an effect a scene asked for, defaults filled in, or errors naming each
+/// unknown type, unknown parameter and value out of range; inWhere prefixes them ("scene.json: /effects/1").
+Result<std::vector<float>> effectValues(const EffectDesc& inDesc, const std::string& inWhere);
+/// Creates the effect a scene asked for (effectValues' checks, then what the effect itself needs).
+Result<std::unique_ptr<Effect>> createEffect(const EffectDesc& inDesc, const EffectSetup& inSetup,
                                              const std::string& inWhere);
 
-std::unique_ptr<Effect> makeViscosityMuller2003(const std::vector<float>& inValues, ParticleStore& ioStore);
-std::unique_ptr<Effect> makeXsph(const std::vector<float>& inValues, ParticleStore& ioStore);
+Result<std::unique_ptr<Effect>> makeViscosityMuller2003(const std::vector<float>& inValues, const EffectSetup& inSetup);
+Result<std::unique_ptr<Effect>> makeXsph(const std::vector<float>& inValues, const EffectSetup& inSetup);
+Result<std::unique_ptr<Effect>> makeHeatCleary1999(const std::vector<float>& inValues, const EffectSetup& inSetup);
+Result<std::unique_ptr<Effect>> makeSteamStam1999(const std::vector<float>& inValues, const EffectSetup& inSetup);
 
 }  // namespace sph

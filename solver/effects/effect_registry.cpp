@@ -26,6 +26,26 @@ const std::vector<EffectInfo>& effectRegistry() {
        "XSPH velocity smoothing, Monaghan 1989: v_i += c sum_j (m_j/rho_j) (v_j - v_i) W_ij",
        {{"c", 0.05f, 0.0f, 1.0f, "smoothing strength (0 = off, 0.01..0.1 typical)"}},
        &makeXsph},
+      {"heat",
+       "Temperature carried by the fluid: conduction (Cleary & Monaghan 1999), convection and evaporation to "
+       "the room's air at the free surface, exchange with solids that have a heat capacity",
+       {{"conductivity", 0.67f, 0.0f, 1e5f, "k [W/(m K)] (water at 80 C: 0.67; more mimics stirring)"},
+        {"heat_capacity", 4190.0f, 100.0f, 1e5f, "c [J/(kg K)] of the fluid (water 4190)"},
+        {"convection", 10.0f, 0.0f, 1e5f, "h_c [W/(m^2 K)] to the air at the free surface (still air over a cup: 5-25)"},
+        {"evaporation", 1.0f, 0.0f, 10.0f, "factor on the evaporative flux from h_c by Chilton-Colburn (0 = none)"},
+        {"interval", 1.0f / 30.0f, 1e-4f, 1.0f, "seconds between the effect's own steps"}},
+       &makeHeatCleary1999},
+      {"steam",
+       "The air over the tea on a grid (stable fluids, Stam 1999; vorticity confinement, Fedkiw et al. 2001): "
+       "vapour from the heat effect, buoyancy, entrainment by the tea, mist where it condenses. Needs heat first",
+       {{"cell", 0.006f, 0.001f, 0.1f, "grid cell [m]"},
+        {"interval", 1.0f / 30.0f, 1e-3f, 0.5f, "seconds between air steps"},
+        {"rise", 0.10f, 0.0f, 10.0f, "height [m] of air kept above the solids"},
+        {"margin", 0.03f, 0.0f, 10.0f, "air [m] kept around the solids on every side"},
+        {"vorticity", 0.3f, 0.0f, 5.0f, "vorticity confinement epsilon (Fedkiw et al. 2001 eq. 11)"},
+        {"noise", 0.02f, 0.0f, 1.0f, "curl-noise speed [m/s] for the scales the grid cannot hold (Bridson et al. 2007)"},
+        {"noise_scale", 0.02f, 0.001f, 1.0f, "curl-noise length [m]"}},
+       &makeSteamStam1999},
   };
   return kRegistry;
 }
@@ -36,8 +56,7 @@ const EffectInfo* findEffect(std::string_view inType) {
   return nullptr;
 }
 
-Result<std::unique_ptr<Effect>> createEffect(const EffectDesc& inDesc, ParticleStore& ioStore,
-                                             const std::string& inWhere) {
+Result<std::vector<float>> effectValues(const EffectDesc& inDesc, const std::string& inWhere) {
   Errors errors;
   const EffectInfo* info = findEffect(inDesc.type);
   if (info == nullptr) {
@@ -68,7 +87,20 @@ Result<std::unique_ptr<Effect>> createEffect(const EffectDesc& inDesc, ParticleS
     }
   }
   if (!errors.empty()) return errors;
-  return info->create(values, ioStore);
+  return values;
+}
+
+Result<std::unique_ptr<Effect>> createEffect(const EffectDesc& inDesc, const EffectSetup& inSetup,
+                                             const std::string& inWhere) {
+  auto values = effectValues(inDesc, inWhere);
+  if (!values) return values.errors();
+  auto made = findEffect(inDesc.type)->create(values.value(), inSetup);
+  if (!made) {
+    Errors errors;
+    for (const std::string& e : made.errors()) errors.push_back(inWhere + ": " + e);
+    return errors;
+  }
+  return made;
 }
 
 }  // namespace sph

@@ -41,8 +41,8 @@ class ViscosityMuller2003 final : public Effect {
 
 }  // namespace
 
-std::unique_ptr<Effect> makeViscosityMuller2003(const std::vector<float>& inValues, ParticleStore&) {
-  return std::make_unique<ViscosityMuller2003>(inValues.at(0));
+Result<std::unique_ptr<Effect>> makeViscosityMuller2003(const std::vector<float>& inValues, const EffectSetup&) {
+  return std::unique_ptr<Effect>(std::make_unique<ViscosityMuller2003>(inValues.at(0)));
 }
 
 }  // namespace sph

@@ -54,8 +54,8 @@ class Xsph final : public Effect {
 
 }  // namespace
 
-std::unique_ptr<Effect> makeXsph(const std::vector<float>& inValues, ParticleStore& ioStore) {
-  return std::make_unique<Xsph>(inValues.at(0), ioStore);
+Result<std::unique_ptr<Effect>> makeXsph(const std::vector<float>& inValues, const EffectSetup& inSetup) {
+  return std::unique_ptr<Effect>(std::make_unique<Xsph>(inValues.at(0), inSetup.store));
 }
 
 }  // namespace sph

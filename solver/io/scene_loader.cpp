@@ -19,6 +19,11 @@ namespace {
 
 using Json = nlohmann::json;
 
+// Temperatures in degrees Celsius: liquid water's range and a little beyond (ice and superheat are not
+// modelled; the saturation vapour pressure of effects/moist_air.h holds from -40 to 100).
+constexpr double kMinTemperature = -40.0, kMaxTemperature = 100.0;
+constexpr const char* kTemperatureHint = "degrees Celsius, -40..100 (tea is poured at about 85)";
+
 std::string typeName(const Json& inJ) {
   if (inJ.is_null()) return "null";
   if (inJ.is_boolean()) return "a boolean";
@@ -232,12 +237,13 @@ void readBlocks(Reader& ioR, const Json& inJ, float inSpacing, std::vector<Block
   for (std::size_t k = 0; k < inJ.size(); ++k) {
     const std::string p = "/blocks/" + std::to_string(k);
     BlockDesc b;
-    if (!ioR.object(inJ[k], p, {"min", "max", "velocity", "shape", "clear_of_walls"})) continue;
+    if (!ioR.object(inJ[k], p, {"min", "max", "velocity", "shape", "clear_of_walls", "temperature"})) continue;
     ioR.vec3(inJ[k], "min", p, b.min, true);
     ioR.vec3(inJ[k], "max", p, b.max, true);
     ioR.vec3(inJ[k], "velocity", p, b.velocity, false, 1e3);
     b.cylinder = ioR.choice(inJ[k], "shape", p, {"box", "cylinder"}, false) == 1;
     ioR.boolean(inJ[k], "clear_of_walls", p, b.clearOfWalls);
+    ioR.number(inJ[k], "temperature", p, b.temperature, kMinTemperature, kMaxTemperature, false, kTemperatureHint);
     const Vec3 e = b.max - b.min;
     if (e.x < inSpacing || e.y < inSpacing || e.z < inSpacing) {
       ioR.error(p, "block is smaller than one particle spacing (" + fmt(inSpacing) +
@@ -290,7 +296,7 @@ void readEmitters(Reader& ioR, const Json& inJ, std::size_t inColliders, float i
     const std::string p = "/emitters/" + std::to_string(k);
     EmitterDesc e;
     if (!ioR.object(inJ[k], p, {"collider", "position", "direction", "radius", "rate", "start_angle", "full_angle",
-                                "volume"}))
+                                "volume", "temperature"}))
       continue;
     ioR.integer(inJ[k], "collider", p, e.collider, -1, 100000);
     if (e.collider >= int(inColliders))
@@ -304,6 +310,7 @@ void readEmitters(Reader& ioR, const Json& inJ, std::size_t inColliders, float i
     ioR.number(inJ[k], "start_angle", p, e.startAngle, -3600, 3600);
     ioR.number(inJ[k], "full_angle", p, e.fullAngle, -3600, 3600);
     ioR.number(inJ[k], "volume", p, e.volume, 1e-9, 1e3, true, "total volume to emit in m^3");
+    ioR.number(inJ[k], "temperature", p, e.temperature, kMinTemperature, kMaxTemperature, false, kTemperatureHint);
     if (const std::string problem = emitterProblem(e.radius, e.rate, e.volume, inSpacing); !problem.empty())
       ioR.error(p, problem);
     outE.push_back(e);
@@ -329,18 +336,18 @@ void readColliders(Reader& ioR, const Json& inJ, float inSpacing, const std::str
     c.type = static_cast<ColliderType>(t);
     switch (c.type) {
       case ColliderType::Plane:
-        ioR.object(j, p, {"type", "point", "normal", "restitution", "friction"});
+        ioR.object(j, p, {"type", "point", "normal", "restitution", "friction", "temperature", "heat_capacity", "conductivity"});
         ioR.vec3(j, "point", p, c.point, true);
         ioR.vec3(j, "normal", p, c.normal, true);
         if (length(c.normal) < 1e-6f) ioR.error(p + "/normal", "must not be the zero vector");
         break;
       case ColliderType::Sphere:
-        ioR.object(j, p, {"type", "center", "radius", "restitution", "friction"});
+        ioR.object(j, p, {"type", "center", "radius", "restitution", "friction", "temperature", "heat_capacity", "conductivity"});
         ioR.vec3(j, "center", p, c.center, true);
         ioR.number(j, "radius", p, c.radius, 1e-4, 1e4, true);
         break;
       case ColliderType::OpenBox:
-        ioR.object(j, p, {"type", "min", "max", "thickness", "restitution", "friction"});
+        ioR.object(j, p, {"type", "min", "max", "thickness", "restitution", "friction", "temperature", "heat_capacity", "conductivity"});
         ioR.vec3(j, "min", p, c.min, true);
         ioR.vec3(j, "max", p, c.max, true);
         c.thickness = 2.0f * inSpacing;
@@ -351,7 +358,7 @@ void readColliders(Reader& ioR, const Json& inJ, float inSpacing, const std::str
         break;
       case ColliderType::Mesh:
         ioR.object(j, p, {"type", "file", "scale", "position", "rotation_axis", "rotation_degrees", "thickness",
-                          "restitution", "friction", "motion"});
+                          "restitution", "friction", "motion", "temperature", "heat_capacity", "conductivity"});
         if (j.contains("motion")) readMotion(ioR, j["motion"], p + "/motion", c.motion);
         ioR.string(j, "file", p, c.file);
         if (c.file.empty()) {
@@ -371,6 +378,10 @@ void readColliders(Reader& ioR, const Json& inJ, float inSpacing, const std::str
     }
     ioR.number(j, "restitution", p, c.restitution, 0.0, 1.0);
     ioR.number(j, "friction", p, c.friction, 0.0, 1.0);
+    ioR.number(j, "temperature", p, c.temperature, kMinTemperature, kMaxTemperature, false, kTemperatureHint);
+    ioR.number(j, "heat_capacity", p, c.heatCapacity, 0.0, 1e9, false,
+               "J/K of the whole solid (a 150 g porcelain cup: about 160); 0 = insulating");
+    ioR.number(j, "conductivity", p, c.conductivity, 1e-3, 1e4, false, "W/(m K) (glazed porcelain about 1.5)");
     outC.push_back(c);
   }
 }
@@ -423,10 +434,9 @@ void readEffects(Reader& ioR, const Json& inJ, std::vector<EffectDesc>& outE) {
       e.params.emplace_back(key, static_cast<float>(value.get<double>()));
     }
     // Validate names and ranges against the registry now, so `teapour check` reports them.
-    ParticleStore scratch;
-    auto made = createEffect(e, scratch, "");
-    if (!made)
-      for (const std::string& msg : made.errors()) ioR.error(p + msg.substr(0, msg.find(':')), msg.substr(msg.find(':') + 2));
+    auto values = effectValues(e, "");
+    if (!values)
+      for (const std::string& msg : values.errors()) ioR.error(p + msg.substr(0, msg.find(':')), msg.substr(msg.find(':') + 2));
     outE.push_back(e);
   }
 }
@@ -463,7 +473,7 @@ Result<SceneDesc> parseScene(const std::string& inText, const std::string& inFil
   }
   SceneDesc s;
   if (!r.object(root, "", {"name", "duration", "frame_rate", "gravity", "fluid", "solver", "neighbor_mode", "blocks",
-                            "colliders", "effects", "emitters", "output", "camera", "probes", "tea"}))
+                            "colliders", "effects", "emitters", "output", "camera", "probes", "tea", "air"}))
     return r.errors;
   r.string(root, "name", "", s.name);
   if (!isValidSceneName(s.name))
@@ -505,6 +515,13 @@ Result<SceneDesc> parseScene(const std::string& inText, const std::string& inFil
     }
   }
   if (root.contains("tea")) readTea(r, root["tea"], s.tea);
+  if (root.contains("air")) {
+    const Json& a = root["air"];
+    if (r.object(a, "/air", {"temperature", "humidity"})) {
+      r.number(a, "temperature", "/air", s.air.temperature, kMinTemperature, kMaxTemperature, false, kTemperatureHint);
+      r.number(a, "humidity", "/air", s.air.humidity, 0.0, 1.0, false, "relative humidity, 0..1");
+    }
+  }
   if (!r.errors.empty()) return r.errors;
   return s;
 }

@@ -53,6 +53,7 @@ struct BlockDesc {
   Vec3 velocity;              ///< initial velocity [m/s]
   bool cylinder = false;      ///< only the upright (elliptic) cylinder inscribed in the box
   bool clearOfWalls = false;  ///< skip lattice points closer than s/2 to a collider (or inside one)
+  float temperature = 20.0f;  ///< [deg C] the fluid's starting temperature (read by the heat effect)
 };
 
 /// A kinematic rotation about a pivot: the angle follows keyframes (time [s], angle [deg]), linear in
@@ -97,6 +98,10 @@ struct ColliderDesc {
   MotionDesc motion;        ///< mesh: optional kinematic rotation over time
   float restitution = 0.0f; ///< normal velocity kept on impact, 0..1
   float friction = 0.1f;    ///< tangential velocity removed per unit normal impulse, 0..1
+  // Heat (read by the heat effect): the solid as one lumped body that the fluid warms where it touches it.
+  float temperature = 20.0f;   ///< [deg C] at the start
+  float heatCapacity = 0.0f;   ///< [J/K] of the whole solid; 0 = insulating (no exchange)
+  float conductivity = 1.5f;   ///< [W/(m K)] of its surface layer (glazed porcelain about 1.5)
 };
 
 /// One named effect with its parameters (validated against the registry's table).
@@ -117,6 +122,13 @@ struct EmitterDesc {
   float startAngle = 0.0f;  ///< motion angle [deg] where the flow starts
   float fullAngle = 0.0f;   ///< motion angle [deg] of full flow (<= start_angle: full flow always)
   float volume = 1e-4f;     ///< total volume to emit [m^3]
+  float temperature = 20.0f;  ///< [deg C] of the fluid it emits (read by the heat effect)
+};
+
+/// The room's air, for the effects that exchange heat and vapour with it (heat, steam).
+struct AirDesc {
+  float temperature = 20.0f;  ///< [deg C]
+  float humidity = 0.5f;      ///< relative humidity, 0..1
 };
 
 /// What the headless runner writes.
@@ -161,6 +173,7 @@ struct SceneDesc {
   OutputDesc output;
   CameraDesc camera;
   TeaDesc tea;
+  AirDesc air;
   std::vector<ProbeType> probes;  ///< measurements stats.csv adds as columns, in this order
   std::vector<std::string> warnings;  ///< what loading found worth telling (each names its file)
 };

@@ -23,6 +23,7 @@
 
 namespace sph {
 
+struct AirField;
 class CellGrid;
 class Effect;
 class Emitter;
@@ -77,6 +78,8 @@ class World {
   const std::vector<Emitter>& emitters() const;
   /// Effects created from the scene, in run order.
   const std::vector<std::unique_ptr<Effect>>& effects() const;
+  /// The air above the tea when the scene lists steam (sph/air_field.h), or nullptr.
+  const AirField* airField() const;
   /// Accumulated stage times since creation or resetStageTimes().
   const StageTimes& stageTimes() const;
   void resetStageTimes();
