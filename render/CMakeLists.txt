@@ -22,7 +22,8 @@ set(SPH_SHADERS sphere_impostor.vert sphere_impostor.frag sphere_mesh.vert spher
                 text.vert text.frag fullscreen.vert lighting.glsl mesh_lit.vert mesh_lit.frag shadow_depth.vert
                 shadow_depth.frag fluid_depth.frag fluid_thickness.frag fluid_smooth.frag fluid_composite.frag
                 tonemap.frag background.frag caustic_photon.vert caustic_photon.frag gaussian_blur.frag
-                ellipsoid_impostor.vert fluid_depth_ellipsoid.frag fluid_thickness_ellipsoid.frag)
+                ellipsoid_impostor.vert fluid_depth_ellipsoid.frag fluid_thickness_ellipsoid.frag
+                steam_light.comp steam_march.frag steam_composite.frag)
 set(SPH_SHADER_SOURCES)
 foreach(shader ${SPH_SHADERS})
   set(in ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${shader})
@@ -42,6 +43,7 @@ add_library(sph_render STATIC
   fluid/fluid_renderer.cpp
   fluid/caustic_renderer.cpp
   fluid/anisotropy.cpp
+  fluid/steam_renderer.cpp
   spheres/sphere_renderer.cpp
   spheres/icosphere.cpp
   mesh/mesh_renderer.cpp

@@ -109,7 +109,8 @@ endif()
 # GL tests: real rendering on Mesa, headless EGL and a GLFW window under Xvfb (tools/test.sh runs ctest
 # under xvfb-run; without a display the window test fails, it never skips).
 if(SPH_BUILD_RENDER)
-  add_executable(sph_render_tests render_test.cpp tea_render_test.cpp caustics_test.cpp anisotropy_test.cpp test_scenes.h
+  add_executable(sph_render_tests render_test.cpp tea_render_test.cpp caustics_test.cpp anisotropy_test.cpp
+                                  steam_render_test.cpp test_scenes.h
                                   tea_scenes.h)
   target_link_libraries(sph_render_tests PRIVATE sph_render GTest::gtest GTest::gtest_main)
   target_compile_definitions(sph_render_tests PRIVATE SPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

@@ -47,7 +47,8 @@ void addOptions(CLI::App& ioApp, Options& ioO) {
   sph::cli::addChoice(ioApp, "--quality", ioO.quality, {"offline", "realtime"},
                       "the tea look's preset: offline (2x2 supersampling, 6 filter iterations, default) or realtime");
   sph::cli::addChoice(ioApp, "--mode", ioO.mode, {"impostor", "icosphere"}, "how the spheres view draws particles");
-  sph::cli::addChoice(ioApp, "--colour,--color", ioO.colour, {"speed", "density", "pressure"}, "the spheres view's colouring");
+  sph::cli::addChoice(ioApp, "--colour,--color", ioO.colour, {"speed", "density", "pressure", "temperature"},
+                        "the spheres view's colouring (temperature: with the heat effect)");
   ioApp.add_flag("--no-mp4", ioO.noMp4, "PNG frames only");
   ioApp.add_flag("--no-text", ioO.noText, "leave out the time and particle count in the corner");
   ioApp.add_option("--mesh", ioO.meshes, "draw an STL model (binary or ASCII) in the scene; repeatable");

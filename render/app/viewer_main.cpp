@@ -6,7 +6,7 @@
 //
 //   mouse: left drag orbit, right drag (or shift + left) pan, wheel zoom
 //   keys:  space pause/run, N single frame, R reset, T tea/spheres, Q realtime/offline quality,
-//          K caustics on/off, M impostors/icospheres, C colour by speed/density/pressure, S screenshot (out/screenshots/), Esc quit
+//          K caustics on/off, M impostors/icospheres, C colour by speed/density/pressure/temperature, S screenshot (out/screenshots/), Esc quit
 #include <malloc.h>
 
 #include <atomic>
@@ -43,6 +43,7 @@ struct Shared {
   uint32_t liveCount = 0;  // the simulation's particle count now (emitters grow it): sizes the next offer
   glm::vec2 filledRange{0, 1};
   std::vector<float> filledXyz;  // the filled region's positions (x, then y, then z), for the tea's ellipsoids
+  sph::AirField filledAir;       // the steam's air with that region (empty without steam)
   double simTime = 0, stepMs = 0, simPerWall = 0;
   std::vector<sph::Primitive> poses;  // the colliders as the simulation last left them (moving bodies)
 };
@@ -86,6 +87,8 @@ void simulate(const sph::SceneDesc& inScene, int inThreads, Shared& ioShared) {
       std::copy_n(p.floats(sph::ParticleStore::kPosX), n, ioShared.filledXyz.begin());
       std::copy_n(p.floats(sph::ParticleStore::kPosY), n, ioShared.filledXyz.begin() + n);
       std::copy_n(p.floats(sph::ParticleStore::kPosZ), n, ioShared.filledXyz.begin() + 2 * std::size_t(n));
+      // And of the air (the mist is what is drawn), which the next air step overwrites.
+      if (const sph::AirField* air = world->airField()) ioShared.filledAir = *air;
       ioShared.offered = {};
     } else if (ioShared.offered.index >= 0) {
       ioShared.returned = ioShared.offered;
@@ -148,7 +151,7 @@ void onKey(GLFWwindow* inWin, int inKey, int, int inAction, int) {
       in.view->mode = in.view->mode == sph::gl::SphereMode::Impostor ? sph::gl::SphereMode::Icosphere : sph::gl::SphereMode::Impostor;
       break;
     case GLFW_KEY_C:
-      in.shared->colour = static_cast<sph::gl::ColourBy>((int(in.shared->colour) + 1) % 3);
+      in.shared->colour = static_cast<sph::gl::ColourBy>((int(in.shared->colour) + 1) % sph::gl::kColourByCount);
       in.view->colour = in.shared->colour;
       break;
     case GLFW_KEY_S: in.screenshot = true; break;
@@ -184,6 +187,7 @@ struct Drawn {
   uint32_t count = 0;
   glm::vec2 range{0, 1};
   std::vector<float> xyz;  // its positions, for the tea's ellipsoids
+  sph::AirField air;       // the steam's air of the same frame
   bool fresh = false;      // taken this frame: its ellipsoids are still to be made
 };
 
@@ -199,6 +203,7 @@ void exchangeRegions(sph::gl::SceneRenderer& ioRenderer, Shared& ioShared, uint3
       ioDrawn.count = ioShared.filledCount;
       ioDrawn.range = ioShared.filledRange;
       ioDrawn.xyz.swap(ioShared.filledXyz);
+      std::swap(ioDrawn.air, ioShared.filledAir);
       ioDrawn.fresh = true;
       ioShared.filled = {};
     }
@@ -239,6 +244,7 @@ std::string readout(const Shared& inShared, const sph::gl::ViewOptions& inView, 
                 inView.quality.caustics ? "on" : "off", inView.mode == sph::gl::SphereMode::Impostor ? "impostors" : "icospheres",
                 inView.colour == sph::gl::ColourBy::Speed     ? "speed"
                 : inView.colour == sph::gl::ColourBy::Density ? "density"
+                : inView.colour == sph::gl::ColourBy::Temperature ? "temperature"
                                                               : "pressure");
   return text;
 }
@@ -275,6 +281,7 @@ void drawLoop(sph::gl::Context& ioCtx, sph::gl::SceneRenderer& ioRenderer, Input
         ioRenderer.prepareEllipsoids(x, x + drawn.count, x + 2 * std::size_t(drawn.count), drawn.count, inRadius, *ioInput.view);
       }
       drawn.fresh = false;
+      ioRenderer.setAir(drawn.air.cells() > 0 ? &drawn.air : nullptr);
       ioRenderer.renderRegion(ioCtx, *ioInput.camera, drawn.region, drawn.count, drawn.range, inRadius, *ioInput.view, text);
     }
     if (ioInput.screenshot) {
@@ -321,6 +328,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const uint32_t count = probe.value()->particles().size();
+  renderer.value()->setAir(nullptr);  // the probe's air goes with it; the drawn frames bring their own
   probe.value().reset();
   Shared shared;
   sph::gl::OrbitCamera camera = renderer.value()->defaultCamera();

@@ -19,7 +19,25 @@ Result<GLuint> compile(const char* inName, GLenum inStage, std::initializer_list
   std::vector<char> log(std::max(len, 1));
   glGetShaderInfoLog(s, len, nullptr, log.data());
   glDeleteShader(s);
-  return Errors{std::string(inName) + (inStage == GL_VERTEX_SHADER ? ".vert" : ".frag") + ": " + log.data()};
+  const char* suffix = inStage == GL_VERTEX_SHADER ? ".vert" : inStage == GL_COMPUTE_SHADER ? ".comp" : ".frag";
+  return Errors{std::string(inName) + suffix + ": " + log.data()};
+}
+
+/// Links the compiled stages (and deletes them), or returns the driver's log.
+Result<GLuint> link(const char* inName, std::initializer_list<GLuint> inStages) {
+  const GLuint id = glCreateProgram();
+  for (GLuint s : inStages) glAttachShader(id, s);
+  glLinkProgram(id);
+  for (GLuint s : inStages) glDeleteShader(s);
+  GLint ok = 0;
+  glGetProgramiv(id, GL_LINK_STATUS, &ok);
+  if (ok) return id;
+  GLint len = 0;
+  glGetProgramiv(id, GL_INFO_LOG_LENGTH, &len);
+  std::vector<char> log(std::max(len, 1));
+  glGetProgramInfoLog(id, len, nullptr, log.data());
+  glDeleteProgram(id);
+  return Errors{std::string(inName) + ": link failed: " + log.data()};
 }
 
 }  // namespace
@@ -36,22 +54,20 @@ Result<Program> Program::create(const char* inName, const char* inVertex, std::i
     glDeleteShader(vs.value());
     return fs.errors();
   }
+  auto id = link(inName, {vs.value(), fs.value()});
+  if (!id) return id.errors();
   Program p;
-  p.m_id = glCreateProgram();
-  glAttachShader(p.m_id, vs.value());
-  glAttachShader(p.m_id, fs.value());
-  glLinkProgram(p.m_id);
-  glDeleteShader(vs.value());
-  glDeleteShader(fs.value());
-  GLint ok = 0;
-  glGetProgramiv(p.m_id, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    GLint len = 0;
-    glGetProgramiv(p.m_id, GL_INFO_LOG_LENGTH, &len);
-    std::vector<char> log(std::max(len, 1));
-    glGetProgramInfoLog(p.m_id, len, nullptr, log.data());
-    return Errors{std::string(inName) + ": link failed: " + log.data()};
-  }
+  p.m_id = id.value();
+  return p;
+}
+
+Result<Program> Program::createCompute(const char* inName, const char* inCompute) {
+  auto cs = compile(inName, GL_COMPUTE_SHADER, {inCompute});
+  if (!cs) return cs.errors();
+  auto id = link(inName, {cs.value()});
+  if (!id) return id.errors();
+  Program p;
+  p.m_id = id.value();
   return p;
 }
 

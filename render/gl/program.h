@@ -1,4 +1,5 @@
-// Program: compiles and links a vertex + fragment shader pair; errors carry the driver's log.
+// Program: compiles and links a vertex + fragment shader pair, or one compute shader; errors carry the
+// driver's log.
 #pragma once
 
 #include <glad/gl.h>
@@ -16,6 +17,8 @@ class Program {
   /// Same, with the fragment stage compiled from several sources in order (shared code first, carrying
   /// the #version line).
   static Result<Program> create(const char* inName, const char* inVertex, std::initializer_list<const char*> inFragment);
+  /// A compute program.
+  static Result<Program> createCompute(const char* inName, const char* inCompute);
   Program() = default;
   Program(Program&& ioOther) noexcept : m_id(ioOther.m_id) { ioOther.m_id = 0; }
   Program& operator=(Program&& ioOther) noexcept {

@@ -37,6 +37,9 @@ Result<std::unique_ptr<RealisticRenderer>> RealisticRenderer::create() {
   auto caustics = CausticRenderer::create();
   if (!caustics) return caustics.errors();
   r->m_caustics = std::move(caustics.value());
+  auto steam = SteamRenderer::create();
+  if (!steam) return steam.errors();
+  r->m_steam = std::move(steam.value());
   auto tone = Program::create("tonemap", k_fullscreen_vert, k_tonemap_frag);
   if (!tone) return tone.errors();
   r->m_tonemap = std::move(tone.value());
@@ -70,6 +73,7 @@ Result<bool> RealisticRenderer::resize(int inWidth, int inHeight, const Quality&
     m_hdr = std::move(hdr.value());
     m_msaa = samples;
   }
+  if (auto ok = m_steam->resize(w, h); !ok) return ok.errors();
   return m_fluid->resize(w, h);
 }
 
@@ -185,6 +189,13 @@ Result<bool> RealisticRenderer::render(const RealisticFrame& inFrame, const Mesh
   lap(m_times.smooth);
   m_fluid->compositePass(fluid, look, m_scene.colour(), m_sunDir, m_sunColour, m_hdr);
   lap(m_times.composite);
+  if (inFrame.air != nullptr) {
+    const SteamInput steam{inFrame.air, inFrame.view, inFrame.proj, inFrame.eye, m_scene.depth(),
+                           inFrame.count > 0 ? m_fluid->smoothedDepth() : 0u, m_shadow.depth(),
+                           sun.proj * sun.view, m_sunDir, m_sunColour};
+    m_steam->render(steam, m_steamLook, m_hdr);
+  }
+  lap(m_times.steam);
   tonemapPass(inQuality, inTargetFbo, inWidth, inHeight);
   lap(m_times.tonemap);
   return true;

@@ -5,6 +5,8 @@
 //   scene      porcelain, table and glass, lit and shadowed, with the tea's coloured shadow and its
 //              caustics, multisampled                                        (RGBA16F, MSAA, resolved)
 //   fluid      screen-space tea: depth, thickness, smoothing, composite      (FluidRenderer)
+//   steam      the air grid's mist, ray-marched over the frame, where the scene lists steam
+//                                                                            (SteamRenderer, half size)
 //   tonemap    supersampling resolve, exposure, ACES, gamma                  (into the caller's framebuffer)
 //
 // Everything renders at the output size times the preset's supersampling factor. The sphere view stays
@@ -19,6 +21,7 @@
 #include "sph/result.h"
 #include "fluid/caustic_renderer.h"
 #include "fluid/fluid_renderer.h"
+#include "fluid/steam_renderer.h"
 #include "gl/program.h"
 #include "gl/render_target.h"
 #include "mesh/mesh_renderer.h"
@@ -43,7 +46,8 @@ Result<Quality> qualityPreset(const std::string& inName);
 
 /// CPU-side duration of each pass of the last frame (glFinish between passes), when profiling is on.
 struct PassTimes {
-  double shadow = 0, caustics = 0, scene = 0, fluidDepth = 0, thickness = 0, smooth = 0, composite = 0, tonemap = 0;
+  double shadow = 0, caustics = 0, scene = 0, fluidDepth = 0, thickness = 0, smooth = 0, composite = 0, steam = 0,
+         tonemap = 0;
 };
 
 /// The camera and the particles of one frame.
@@ -56,6 +60,7 @@ struct RealisticFrame {
   float spacing = 0.0025f;    ///< the fluid's particle spacing (sizes the spheres, splats and filter)
   glm::vec3 lo{-1.0f}, hi{1.0f};  ///< the scene's bounds (the shadow map covers them)
   GLuint axes = 0;            ///< 0, or 3 vec4 semi-axes per particle: the tea drawn as ellipsoids
+  const AirField* air = nullptr;  ///< the steam effect's air (its mist is drawn), or nullptr
 };
 
 /// Renders RealisticFrames.
@@ -69,6 +74,10 @@ class RealisticRenderer {
   /// The tea's colour, index of refraction and debugging switches; its sizes and filter iterations are
   /// set from the particle spacing and the preset each frame.
   FluidLook& look() { return m_look; }
+  /// The steam's look.
+  SteamLook& steamLook() { return m_steamLook; }
+  /// The steam's passes of the last frame (tests).
+  const SteamRenderer& steam() const { return *m_steam; }
   /// When on, render() waits for each pass and records its time in times().
   void setProfiling(bool inOn) { m_profile = inOn; }
   const PassTimes& times() const { return m_times; }
@@ -97,6 +106,9 @@ class RealisticRenderer {
 
   std::unique_ptr<FluidRenderer> m_fluid;
   std::unique_ptr<CausticRenderer> m_caustics;
+  std::unique_ptr<SteamRenderer> m_steam;
+  SteamLook m_steamLook;
+  glm::mat4 m_lightViewProj{1.0f};
   Program m_tonemap, m_background;
   GLuint m_emptyVao = 0;
   RenderTarget m_shadow, m_sceneMsaa, m_scene, m_hdr;

@@ -22,6 +22,7 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(const World& inWorl
   r->m_meshes = std::move(meshes.value());
   r->m_text = std::move(text.value());
   r->m_tea = inWorld.scene().tea;
+  r->m_air = inWorld.airField();
 
   // Bounds of the fluid and the finite colliders frame the camera and size the planes.
   Vec3 lo{1e30f, 1e30f, 1e30f}, hi{-1e30f, -1e30f, -1e30f};
@@ -142,7 +143,7 @@ void SceneRenderer::renderRegion(const Context& inCtx, const OrbitCamera& inCame
     }
     const glm::mat4 view = inCamera.view(), proj = inCamera.projection(float(w) / float(std::max(h, 1)));
     RealisticFrame frame{view, proj, inCamera.eye(), m_spheres->ring().buffer(), GLintptr(inRegion.offset), inCount,
-                         2.0f * inParticleRadius, m_lo, m_hi, m_axesFor == inCount ? m_axesBuffer : 0u};
+                         2.0f * inParticleRadius, m_lo, m_hi, m_axesFor == inCount ? m_axesBuffer : 0u, m_air};
     if (auto ok = m_realistic->render(frame, *m_meshes, inOptions.quality, inCtx.framebuffer(), w, h); !ok)
       std::fprintf(stderr, "realistic look: %s\n", ok.message().c_str());
     m_spheres->ring().release(inRegion);

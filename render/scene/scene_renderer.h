@@ -62,6 +62,8 @@ class SceneRenderer {
   OrbitCamera defaultCamera() const { return m_camera; }
   /// The realistic look's renderer (created on first use), e.g. to profile its passes; null before.
   RealisticRenderer* realistic() { return m_realistic.get(); }
+  /// The air whose mist the tea look draws from now on (the steam effect's, or a copy of it), or nullptr.
+  void setAir(const AirField* inAir) { m_air = inAir; }
   /// Moves the drawn mesh colliders to the primitives' current poses (moving bodies); call between steps.
   void updatePoses(const std::vector<Primitive>& inPrims);
 
@@ -73,6 +75,7 @@ class SceneRenderer {
   std::unique_ptr<RealisticRenderer> m_realistic;
   glm::vec3 m_lo{-1.0f}, m_hi{1.0f};  // the scene's bounds (shadow map)
   TeaDesc m_tea;                      // the scene's liquid optics, for the realistic look
+  const AirField* m_air = nullptr;    // the steam's air, drawn by the realistic look
   Anisotropy m_anisotropy;            // the tea look's ellipsoids of render()'s particles
   GLuint m_axesBuffer = 0;
   uint32_t m_axesFor = 0;             // particle count m_axesBuffer holds (0: none)

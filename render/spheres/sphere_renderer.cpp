@@ -83,6 +83,8 @@ glm::vec2 SphereRenderer::writeInstances(const TaskPool& inPool, const ParticleS
               *z = inStore.floats(ParticleStore::kPosZ), *vx = inStore.floats(ParticleStore::kVelX),
               *vy = inStore.floats(ParticleStore::kVelY), *vz = inStore.floats(ParticleStore::kVelZ),
               *rho = inStore.floats(ParticleStore::kDensity), *p = inStore.floats(ParticleStore::kPressure);
+  const auto temperatureColumn = inStore.findColumn("temperature");
+  const float* temperature = temperatureColumn ? inStore.floats(*temperatureColumn) : nullptr;
   constexpr uint32_t kBlock = 16384;
   std::vector<glm::vec2> ranges(TaskPool::blockCount(n, kBlock), glm::vec2(1e30f, -1e30f));
   inPool.parallelFor(n, kBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
@@ -93,6 +95,7 @@ glm::vec2 SphereRenderer::writeInstances(const TaskPool& inPool, const ParticleS
         case ColourBy::Speed: v = std::sqrt(vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]); break;
         case ColourBy::Density: v = rho[i]; break;
         case ColourBy::Pressure: v = p[i]; break;
+        case ColourBy::Temperature: v = temperature ? temperature[i] : 0.0f; break;
       }
       out[i] = {x[i], y[i], z[i], v};
       r.x = std::min(r.x, v);

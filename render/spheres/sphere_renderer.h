@@ -19,7 +19,9 @@
 namespace sph::gl {
 
 enum class SphereMode : uint8_t { Impostor, Icosphere };
-enum class ColourBy : uint8_t { Speed, Density, Pressure };
+/// What the sphere view colours by; Temperature reads the heat effect's column (0 without heat).
+enum class ColourBy : uint8_t { Speed, Density, Pressure, Temperature };
+inline constexpr int kColourByCount = 4;
 
 /// One particle instance in the ring (16 bytes).
 struct SphereInstance {
