@@ -493,8 +493,9 @@ void AirGrid::advectScalars(const TaskPool& inPool, float inDt, double inTime) {
   for (std::size_t c = 0; c < n; ++c) m_carries[c] = carries(c);
   // 1. Backward: each open cell traces its centre back over the step and takes trilinear weights of the
   //    eight cells there (Stam 1999's semi-Lagrangian step), kept only for cells that carry something.
-  m_sources.assign(8 * n, kNoCell);
+  m_sources.assign(8 * n, kNoSource);
   m_weightsSL.assign(8 * n, 0.0f);
+  m_velocity.resize(3 * n);
   inPool.parallelFor(static_cast<uint32_t>(nz), 1, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     for (int k = int(inBegin); k < int(inEnd); ++k)
       for (int j = 0; j < ny; ++j)
@@ -502,6 +503,7 @@ void AirGrid::advectScalars(const TaskPool& inPool, float inDt, double inTime) {
           const std::size_t c = m_f.index(i, j, k);
           if (m_f.solid[c]) continue;
           const Vec3 vel = transportVelocity(i, j, k);
+          m_velocity[3 * c] = vel.x, m_velocity[3 * c + 1] = vel.y, m_velocity[3 * c + 2] = vel.z;
           const float x = float(i) - vel.x * inDt / h, y = float(j) - vel.y * inDt / h, z = float(k) - vel.z * inDt / h;
           const int a0 = static_cast<int>(std::floor(x)), b0 = static_cast<int>(std::floor(y)), c0 = static_cast<int>(std::floor(z));
           const float fx = x - float(a0), fy = y - float(b0), fz = z - float(c0);
@@ -510,7 +512,7 @@ void AirGrid::advectScalars(const TaskPool& inPool, float inDt, double inTime) {
             if (a < 0 || b < 0 || d < 0 || a >= nx || b >= ny || d >= nz) continue;  // room air flows in
             const std::size_t src = m_f.index(a, b, d);
             if (!m_carries[src]) continue;
-            m_sources[8 * c + corner] = src;
+            m_sources[8 * c + corner] = static_cast<uint32_t>(src);
             m_weightsSL[8 * c + corner] = ((corner & 1) ? fx : 1.0f - fx) * (((corner >> 1) & 1) ? fy : 1.0f - fy) *
                                           ((corner >> 2) ? fz : 1.0f - fz);
           }
@@ -520,40 +522,42 @@ void AirGrid::advectScalars(const TaskPool& inPool, float inDt, double inTime) {
   //    shares w_ij / max(S_i, 1), so that all of it is given out, and never more (Lentine, Aanjaneya &
   //    Fedkiw 2011, "Mass and momentum conservation for fluid simulation", sec. 4, whose normalisation
   //    by S_i alone would pile a source that few cells take into those few); what is left, (1 - S_i) of
-  //    it, goes forwards along the velocity (3).
-  m_taken.assign(n, 0.0f);
-  for (std::size_t q = 0; q < 8 * n; ++q)
-    if (m_sources[q] != kNoCell) m_taken[m_sources[q]] += m_weightsSL[q];
+  //    it, goes forwards along the velocity (3). The sums run in two fixed halves of the targets, added
+  //    in order: the same on any thread count.
+  m_taken.assign(2 * n, 0.0f);
+  inPool.parallelFor(2, 1, [&](uint32_t inHalf, uint32_t, uint32_t, uint32_t) {
+    float* taken = m_taken.data() + inHalf * n;
+    for (std::size_t q = inHalf * 4 * n; q < (inHalf + 1) * 4 * n; ++q)
+      if (m_sources[q] != kNoSource) taken[m_sources[q]] += m_weightsSL[q];
+  });
+  for (std::size_t c = 0; c < n; ++c) m_taken[c] += m_taken[n + c];
   m_s0.assign(n, 0.0f), m_s1.assign(n, 0.0f), m_s2.assign(n, 0.0f);
   inPool.parallelFor(static_cast<uint32_t>(nz), 1, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     for (std::size_t c = inBegin * std::size_t(nx) * ny; c < inEnd * std::size_t(nx) * ny; ++c) {
+      // Solids and cells without content keep theirs.
+      if (!m_carries[c]) m_s0[c] = m_f.vapour[c], m_s1[c] = m_f.mist[c], m_s2[c] = m_f.temperature[c] - room;
       if (m_f.solid[c]) continue;
       float q0 = 0.0f, q1 = 0.0f, q2 = 0.0f;
       for (int corner = 0; corner < 8; ++corner) {
-        const std::size_t src = m_sources[8 * c + corner];
-        if (src == kNoCell) continue;
+        const uint32_t src = m_sources[8 * c + corner];
+        if (src == kNoSource) continue;
         const float share = m_weightsSL[8 * c + corner] / std::max(m_taken[src], 1.0f);
         q0 += share * m_f.vapour[src], q1 += share * m_f.mist[src], q2 += share * (m_f.temperature[src] - room);
       }
-      m_s0[c] = q0, m_s1[c] = q1, m_s2[c] = q2;
+      m_s0[c] += q0, m_s1[c] += q1, m_s2[c] += q2;
     }
   });
   // 3. Forwards, what no cell took: split trilinearly over the eight cells where the velocity carries
-  //    it; a solid's share stays, and what lands beyond the grid has left it. Solids and cells without
-  //    content keep theirs.
+  //    it; a solid's share stays, and what lands beyond the grid has left it.
   double left = 0.0;
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const std::size_t c = m_f.index(i, j, k);
-        const float keep = m_carries[c] ? std::max(0.0f, 1.0f - m_taken[c]) : 1.0f;
-        if (keep <= 0.0f) continue;
+        if (!m_carries[c] || m_taken[c] >= 1.0f) continue;
+        const float keep = 1.0f - m_taken[c];
         const float q0 = keep * m_f.vapour[c], q1 = keep * m_f.mist[c], q2 = keep * (m_f.temperature[c] - room);
-        if (!m_carries[c]) {
-          m_s0[c] += q0, m_s1[c] += q1, m_s2[c] += q2;
-          continue;
-        }
-        const Vec3 vel = transportVelocity(i, j, k);
+        const Vec3 vel{m_velocity[3 * c], m_velocity[3 * c + 1], m_velocity[3 * c + 2]};
         const float x = float(i) + vel.x * inDt / h, y = float(j) + vel.y * inDt / h, z = float(k) + vel.z * inDt / h;
         const int a0 = static_cast<int>(std::floor(x)), b0 = static_cast<int>(std::floor(y)), c0 = static_cast<int>(std::floor(z));
         const float fx = x - float(a0), fy = y - float(b0), fz = z - float(c0);

@@ -39,8 +39,8 @@ class AirGrid {
     float roomTemperature = 20.0f;  ///< [deg C]
     float humidity = 0.5f;          ///< relative, of the room
     Vec3 gravity{0, 0, -9.81f};
-    float vorticity = 0.3f;         ///< confinement strength epsilon (Fedkiw et al. 2001 eq. 11)
-    float noise = 0.02f;            ///< curl-noise speed [m/s]
+    float vorticity = 0.6f;         ///< confinement strength epsilon (Fedkiw et al. 2001 eq. 11)
+    float noise = 0.05f;            ///< curl-noise speed [m/s]
     float noiseScale = 0.02f;       ///< curl-noise length [m]
     int maxIterations = 60;         ///< of the pressure solve
   };
@@ -109,8 +109,10 @@ class AirGrid {
   std::vector<float> m_tmpU, m_tmpV, m_tmpW, m_r, m_z, m_d, m_q, m_b, m_diag, m_weights;  ///< the solve's scratch
   std::vector<float> m_s0, m_s1, m_s2;    ///< the transported scalars
   std::vector<uint8_t> m_carries;          ///< the transport's scratch: which cells carry content,
-  std::vector<std::size_t> m_sources;      ///< each cell's eight sources of the backward step,
-  std::vector<float> m_weightsSL, m_taken; ///< their weights, and how much of each source was taken
+  std::vector<uint32_t> m_sources;         ///< each cell's eight sources of the backward step,
+  static constexpr uint32_t kNoSource = ~0u;
+  std::vector<float> m_weightsSL, m_taken; ///< their weights, and how much of each source was taken,
+  std::vector<float> m_velocity;           ///< and each cell's transport velocity
   int m_iterations = 0;
   std::vector<float> m_noise;  ///< curl-noise velocity per lattice point, 3 floats
   int m_noiseLo[3] = {0, 0, 0}, m_noiseN[3] = {2, 2, 2};

@@ -38,12 +38,12 @@ const std::vector<EffectInfo>& effectRegistry() {
       {"steam",
        "The air over the tea on a grid (stable fluids, Stam 1999; vorticity confinement, Fedkiw et al. 2001): "
        "vapour from the heat effect, buoyancy, entrainment by the tea, mist where it condenses. Needs heat first",
-       {{"cell", 0.006f, 0.001f, 0.1f, "grid cell [m]"},
+       {{"cell", 0.007f, 0.001f, 0.1f, "grid cell [m] (7 mm: the pour's steam at its real-time cost, PROFILING.md)"},
         {"interval", 1.0f / 30.0f, 1e-3f, 0.5f, "seconds between air steps"},
         {"rise", 0.10f, 0.0f, 10.0f, "height [m] of air kept above the solids"},
         {"margin", 0.03f, 0.0f, 10.0f, "air [m] kept around the solids on every side"},
-        {"vorticity", 0.3f, 0.0f, 5.0f, "vorticity confinement epsilon (Fedkiw et al. 2001 eq. 11)"},
-        {"noise", 0.02f, 0.0f, 1.0f, "curl-noise speed [m/s] for the scales the grid cannot hold (Bridson et al. 2007)"},
+        {"vorticity", 0.6f, 0.0f, 5.0f, "vorticity confinement epsilon (Fedkiw et al. 2001 eq. 11)"},
+        {"noise", 0.05f, 0.0f, 1.0f, "curl-noise speed [m/s] for the scales the grid cannot hold (Bridson et al. 2007)"},
         {"noise_scale", 0.02f, 0.001f, 1.0f, "curl-noise length [m]"}},
        &makeSteamStam1999},
   };

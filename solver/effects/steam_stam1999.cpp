@@ -142,7 +142,9 @@ class SteamStam1999 final : public Effect {
             // Outside the distance field's own box the solid is farther than its band: not this cell.
             const Vec3 l = p.toLocal(x.x, x.y, x.z);
             if (l.x < lo.x || l.y < lo.y || l.z < lo.z || l.x > hi.x || l.y > hi.y || l.z > hi.z) continue;
-            if (p.distanceOnly(x.x, x.y, x.z) < near) m_grid.setBoundary(f.index(i, j, k), p.velocityAt(x));
+            // distanceNear: a table lookup for the many cells far from the surface, a sample for the rest.
+            Vec3 n;
+            if (p.mesh->distanceNear(l, near, n) < near) m_grid.setBoundary(f.index(i, j, k), p.velocityAt(x));
           }
     }
   }
