@@ -140,20 +140,18 @@ void AirGrid::updateNoise(double inTime) {
       }
 }
 
-Vec3 AirGrid::curlNoise(Vec3 inP) const {
+float AirGrid::curlNoise(Vec3 inP, int inComponent) const {
   const float l = m_p.noiseScale;
   const float x = inP.x / l - float(m_noiseLo[0]), y = inP.y / l - float(m_noiseLo[1]), z = inP.z / l - float(m_noiseLo[2]);
   const int i = std::clamp(static_cast<int>(x), 0, m_noiseN[0] - 2), j = std::clamp(static_cast<int>(y), 0, m_noiseN[1] - 2),
             k = std::clamp(static_cast<int>(z), 0, m_noiseN[2] - 2);
   const float fx = std::clamp(x - float(i), 0.0f, 1.0f), fy = std::clamp(y - float(j), 0.0f, 1.0f), fz = std::clamp(z - float(k), 0.0f, 1.0f);
-  Vec3 out;
-  for (int c = 0; c < 8; ++c) {
-    const int a = c & 1, b = (c >> 1) & 1, d = c >> 2;
-    const float wgt = (a ? fx : 1.0f - fx) * (b ? fy : 1.0f - fy) * (d ? fz : 1.0f - fz);
-    const std::size_t q = 3 * (std::size_t(i + a) + std::size_t(m_noiseN[0]) * (std::size_t(j + b) + std::size_t(m_noiseN[1]) * (k + d)));
-    out = out + Vec3{m_noise[q], m_noise[q + 1], m_noise[q + 2]} * wgt;
-  }
-  return out;
+  const std::size_t sx = 3, sy = 3 * std::size_t(m_noiseN[0]), sz = sy * std::size_t(m_noiseN[1]);
+  const float* p = m_noise.data() + 3 * std::size_t(i) + sy * j + sz * k + inComponent;
+  const float c00 = p[0] + (p[sx] - p[0]) * fx, c10 = p[sy] + (p[sy + sx] - p[sy]) * fx;
+  const float c01 = p[sz] + (p[sz + sx] - p[sz]) * fx, c11 = p[sz + sy] + (p[sz + sy + sx] - p[sz + sy]) * fx;
+  const float c0 = c00 + (c10 - c00) * fy, c1 = c01 + (c11 - c01) * fy;
+  return c0 + (c1 - c0) * fz;
 }
 
 void AirGrid::relocateCovered() {
@@ -471,9 +469,8 @@ void AirGrid::project(const TaskPool& inPool) {
 }
 
 Vec3 AirGrid::transportVelocity(int i, int j, int k) const {
-  Vec3 vel{0.5f * (m_u[u(i, j, k)] + m_u[u(i + 1, j, k)]), 0.5f * (m_v[v(i, j, k)] + m_v[v(i, j + 1, k)]),
+  const Vec3 vel{0.5f * (m_u[u(i, j, k)] + m_u[u(i + 1, j, k)]), 0.5f * (m_v[v(i, j, k)] + m_v[v(i, j + 1, k)]),
            0.5f * (m_w[w(i, j, k)] + m_w[w(i, j, k + 1)])};
-  if (m_p.noise > 0.0f) vel = vel + curlNoise(m_f.centre(i, j, k));
   return vel;
 }
 
@@ -482,7 +479,6 @@ void AirGrid::advectScalars(const TaskPool& inPool, float inDt, double inTime) {
   const std::size_t n = m_f.cells();
   const float room = m_p.roomTemperature, h = m_f.cell;
   const double volume = double(h) * h * h;
-  if (m_p.noise > 0.0f) updateNoise(inTime);
   // What moves: cells with content (1e-4 of saturated room air's vapour, 1 mK); the rest is room air,
   // which the transport would only shuffle.
   auto carries = [&](std::size_t inC) {
@@ -609,6 +605,7 @@ void AirGrid::save(ByteWriter& ioW) const {
   ioW.put(m_f.steps);
   ioW.put(m_f.released);
   ioW.put(m_f.leftGrid);
+  ioW.put(m_noiseTime);
   for (const auto* f : {&m_f.mist, &m_f.vapour, &m_f.temperature, &m_u, &m_v, &m_w, &m_phi}) put(*f);
   put(m_f.solid);
 }
@@ -622,23 +619,58 @@ bool AirGrid::load(ByteReader& ioR) {
   };
   AirField f = m_f;
   std::vector<float> u, v, w, phi;
-  bool ok = ioR.get(f.time) && ioR.get(f.steps) && ioR.get(f.released) && ioR.get(f.leftGrid);
+  double noiseTime = -1.0;
+  bool ok = ioR.get(f.time) && ioR.get(f.steps) && ioR.get(f.released) && ioR.get(f.leftGrid) && ioR.get(noiseTime);
   const std::size_t n = m_f.cells();
   ok = ok && get(f.mist, n) && get(f.vapour, n) && get(f.temperature, n) && get(u, m_u.size()) && get(v, m_v.size()) &&
        get(w, m_w.size()) && get(phi, n) && get(f.solid, n);
-  if (!ok || !std::isfinite(f.time) || !std::isfinite(f.released) || !std::isfinite(f.leftGrid)) return false;
+  if (!ok || !std::isfinite(f.time) || !std::isfinite(noiseTime) || !std::isfinite(f.released) || !std::isfinite(f.leftGrid)) return false;
   for (const auto* a : {&f.mist, &f.vapour, &f.temperature, &u, &v, &w, &phi})
     if (!std::all_of(a->begin(), a->end(), [](float inX) { return std::isfinite(inX); })) return false;
   m_f = std::move(f);
   m_u = std::move(u), m_v = std::move(v), m_w = std::move(w), m_phi = std::move(phi);
   m_wasSolid = m_f.solid;
+  m_noiseTime = noiseTime;
   return true;
+}
+
+void AirGrid::addNoise(const TaskPool& inPool, double inTime) {
+  // The curl noise joins the flow as its change since the last step, before the projection: the flow
+  // then carries it (and it decays as the flow mixes it), and the projection keeps it out of the solids,
+  // which Bridson et al. do by ramping the potential to zero at them (sec. 2.3). Added directly to the
+  // transport instead, its flow into the walls piled vapour and heat into the cells along them.
+  if (m_p.noise <= 0.0f) return;
+  const int nx = m_f.nx, ny = m_f.ny, nz = m_f.nz;
+  const float h = m_f.cell;
+  const Vec3 o = m_f.origin;
+  // The lattice's change since the last step (its whole value at the first), then one interpolation per face.
+  if (m_noiseTime >= 0.0) {
+    updateNoise(m_noiseTime);
+    m_noisePrevious.swap(m_noise);
+  } else {
+    m_noisePrevious.clear();
+  }
+  updateNoise(inTime);
+  if (m_noisePrevious.size() == m_noise.size())
+    for (std::size_t q = 0; q < m_noise.size(); ++q) m_noise[q] -= m_noisePrevious[q];
+  inPool.parallelFor(static_cast<uint32_t>(nz + 1), 1, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    for (int k = int(inBegin); k < int(inEnd); ++k)
+      for (int j = 0; j <= ny; ++j)
+        for (int i = 0; i <= nx; ++i) {
+          const float x = o.x + float(i) * h, y = o.y + float(j) * h, z = o.z + float(k) * h;
+          if (j < ny && k < nz) m_u[u(i, j, k)] += curlNoise({x, y + 0.5f * h, z + 0.5f * h}, 0);
+          if (i < nx && k < nz) m_v[v(i, j, k)] += curlNoise({x + 0.5f * h, y, z + 0.5f * h}, 1);
+          if (i < nx && j < ny) m_w[w(i, j, k)] += curlNoise({x + 0.5f * h, y + 0.5f * h, z}, 2);
+        }
+  });
+  m_noiseTime = inTime;
 }
 
 void AirGrid::step(const TaskPool& inPool, float inDt, double inTime) {
   relocateCovered();
   advectVelocity(inPool, inDt);
   addForces(inPool, inDt);
+  addNoise(inPool, inTime);
   applyBoundary();
   project(inPool);
   advectScalars(inPool, inDt, inTime);

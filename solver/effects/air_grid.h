@@ -3,17 +3,19 @@
 // carrying water vapour, mist and heat. One step, at the steam effect's own rate:
 //
 //   1. content of cells a solid moved into goes to the cell above
-//   2. velocity: semi-Lagrangian advection with a midpoint backtrace (Stam 1999 sec. 3.1)
+//   2. velocity: semi-Lagrangian advection, each face traced back along its own velocity (Stam 1999
+//      sec. 3.1)
 //   3. forces: buoyancy of warm, moist air and the weight of its mist (Boussinesq, on the virtual
-//      temperature), vorticity confinement, and the drag of fluid particles in partly filled cells
+//      temperature), vorticity confinement, and the drag of fluid particles in partly filled cells; then
+//      curl-noise detail (Bridson, Hourihan & Nordenstam 2007, "Curl-noise for procedural fluid flow")
+//      for the scales the grid cannot hold, as its change since the last step
 //   4. boundaries: faces of solid cells take their velocity (the pot pushes the air)
 //   5. projection: the pressure Poisson equation by conjugate gradients with a Jacobi preconditioner,
 //      warm-started from the last step; the grid's sides are open (pressure 0), solids are walls
 //   6. vapour, mist and heat move by a conservative semi-Lagrangian step (after Lentine, Aanjaneya &
-//      Fedkiw 2011) with the velocity plus curl-noise detail (Bridson, Hourihan & Nordenstam 2007,
-//      "Curl-noise for procedural fluid flow"): each cell takes from where its centre came from, every
-//      source gives out all it has and never more, and what no cell takes moves forwards; water is
-//      conserved exactly, and what leaves the grid's sides is counted.
+//      Fedkiw 2011): each cell takes from where its centre came from, every source gives out all it has
+//      and never more, and what no cell takes moves forwards; water is conserved exactly, and what leaves
+//      the grid's sides is counted.
 //   7. saturation adjustment: vapour above saturation at the cell's temperature condenses into mist and
 //      mist below it evaporates, with the latent heat, in one linearised step
 //
@@ -40,7 +42,7 @@ class AirGrid {
     float humidity = 0.5f;          ///< relative, of the room
     Vec3 gravity{0, 0, -9.81f};
     float vorticity = 0.6f;         ///< confinement strength epsilon (Fedkiw et al. 2001 eq. 11)
-    float noise = 0.05f;            ///< curl-noise speed [m/s]
+    float noise = 0.02f;            ///< curl-noise speed [m/s]
     float noiseScale = 0.02f;       ///< curl-noise length [m]
     int maxIterations = 60;         ///< of the pressure solve
   };
@@ -83,17 +85,18 @@ class AirGrid {
   bool filled(int i, int j, int k) const;
   /// A staggered component at index-space coordinates, trilinear (clamped at the grid's sides).
   float sampleFace(const std::vector<float>& inF, int inNx, int inNy, int inNz, float inX, float inY, float inZ) const;
-  /// The curl-noise velocity on its lattice for time t, and at a point.
+  /// The curl-noise velocity on its lattice for time t, and one component of m_noise at a point.
   void updateNoise(double inTime);
-  Vec3 curlNoise(Vec3 inP) const;
+  float curlNoise(Vec3 inP, int inComponent) const;
   void relocateCovered();
   void advectVelocity(const TaskPool& inPool, float inDt);
   void addForces(const TaskPool& inPool, float inDt);
   float fxAt(const std::vector<float>& inF, int i, int j, int k) const { return inF[m_f.index(i, j, k)]; }
+  void addNoise(const TaskPool& inPool, double inTime);
   void applyBoundary();
   void project(const TaskPool& inPool);
   void advectScalars(const TaskPool& inPool, float inDt, double inTime);
-  /// The velocity that carries the scalars out of cell (i, j, k): the faces' mean plus curl noise.
+  /// The velocity that carries the scalars out of cell (i, j, k): the mean of its faces.
   Vec3 transportVelocity(int i, int j, int k) const;
   void adjustSaturation();
 
@@ -114,8 +117,9 @@ class AirGrid {
   std::vector<float> m_weightsSL, m_taken; ///< their weights, and how much of each source was taken,
   std::vector<float> m_velocity;           ///< and each cell's transport velocity
   int m_iterations = 0;
-  std::vector<float> m_noise;  ///< curl-noise velocity per lattice point, 3 floats
+  std::vector<float> m_noise, m_noisePrevious;  ///< curl-noise velocity per lattice point, 3 floats
   int m_noiseLo[3] = {0, 0, 0}, m_noiseN[3] = {2, 2, 2};
+  double m_noiseTime = -1.0;   ///< the time of the noise the flow holds (-1: none yet)
 };
 
 }  // namespace sph

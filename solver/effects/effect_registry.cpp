@@ -43,7 +43,7 @@ const std::vector<EffectInfo>& effectRegistry() {
         {"rise", 0.10f, 0.0f, 10.0f, "height [m] of air kept above the solids"},
         {"margin", 0.03f, 0.0f, 10.0f, "air [m] kept around the solids on every side"},
         {"vorticity", 0.6f, 0.0f, 5.0f, "vorticity confinement epsilon (Fedkiw et al. 2001 eq. 11)"},
-        {"noise", 0.05f, 0.0f, 1.0f, "curl-noise speed [m/s] for the scales the grid cannot hold (Bridson et al. 2007)"},
+        {"noise", 0.02f, 0.0f, 1.0f, "curl-noise speed [m/s] for the scales the grid cannot hold (Bridson et al. 2007)"},
         {"noise_scale", 0.02f, 0.001f, 1.0f, "curl-noise length [m]"}},
        &makeSteamStam1999},
   };
