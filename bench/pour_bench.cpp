@@ -2,7 +2,8 @@
 // iteration per variant (a whole pour is seconds of wall time). Counters: simulated seconds per wall
 // second over the whole pour (the real-time target is >= 1), particles at the end and how many are in
 // the cup (inside its inner radius, below its rim), steps, mean step, and ms per step by stage. The
-// variant pair_lists:0 runs DFSPH's iterations by walking the cells, for the before/after.
+// variant pair_lists:0 runs DFSPH's iterations by walking the cells, for the before/after; air:0 leaves
+// out the heat and steam effects the scene lists, so the difference is what the hot tea's air costs.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -26,6 +27,8 @@ void BM_Pour(benchmark::State& ioState) {
   auto scene = loadScene(std::string(SPH_SCENES_DIR) + "/pour.json");
   if (!scene) return ioState.SkipWithError(scene.message().c_str());
   scene.value().solver.pairLists = ioState.range(0) != 0;
+  if (ioState.range(1) == 0)
+    std::erase_if(scene.value().effects, [](const EffectDesc& inE) { return inE.type == "heat" || inE.type == "steam"; });
   double wall = 0, simulated = 0;
   uint32_t inCup = 0, spilled = 0, particles = 0;
   double densityIterations = 0, divergenceIterations = 0;
@@ -73,7 +76,14 @@ void BM_Pour(benchmark::State& ioState) {
   }
 }
 
-BENCHMARK(BM_Pour)->Arg(1)->Arg(0)->ArgName("pair_lists")->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_Pour)
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->ArgNames({"pair_lists", "air"})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace sph::bench

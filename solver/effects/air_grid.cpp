@@ -474,7 +474,7 @@ Vec3 AirGrid::transportVelocity(int i, int j, int k) const {
   return vel;
 }
 
-void AirGrid::advectScalars(const TaskPool& inPool, float inDt, double inTime) {
+void AirGrid::advectScalars(const TaskPool& inPool, float inDt) {
   const int nx = m_f.nx, ny = m_f.ny, nz = m_f.nz;
   const std::size_t n = m_f.cells();
   const float room = m_p.roomTemperature, h = m_f.cell;
@@ -673,7 +673,7 @@ void AirGrid::step(const TaskPool& inPool, float inDt, double inTime) {
   addNoise(inPool, inTime);
   applyBoundary();
   project(inPool);
-  advectScalars(inPool, inDt, inTime);
+  advectScalars(inPool, inDt);
   adjustSaturation();
   m_f.time = inTime;
   ++m_f.steps;

@@ -95,7 +95,7 @@ class AirGrid {
   void addNoise(const TaskPool& inPool, double inTime);
   void applyBoundary();
   void project(const TaskPool& inPool);
-  void advectScalars(const TaskPool& inPool, float inDt, double inTime);
+  void advectScalars(const TaskPool& inPool, float inDt);
   /// The velocity that carries the scalars out of cell (i, j, k): the mean of its faces.
   Vec3 transportVelocity(int i, int j, int k) const;
   void adjustSaturation();
