@@ -14,4 +14,5 @@ target_compile_definitions(sph_bench_pour PRIVATE SPH_SCENES_DIR="${PROJECT_SOUR
 if(SPH_BUILD_RENDER)
   add_executable(sph_bench_render render_bench.cpp)
   target_link_libraries(sph_bench_render PRIVATE sph_render benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(sph_bench_render PRIVATE SPH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 endif()

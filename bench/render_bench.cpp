@@ -6,12 +6,15 @@
 //     for impostors and for icospheres (subdivision level 1, 80 triangles each).
 //   BM_TeaFrame: the realistic look's whole 1280x720 frame at N = 10k and 100k, realtime and offline
 //     presets, with each pass's time (glFinish between passes) as counters in milliseconds.
+//   BM_PourFrame: the pour itself (scenes/pour.json) 4 s in, through its own camera, both presets, with
+//     and without its steam: what the steam's passes cost in the demo.
 #include <benchmark/benchmark.h>
 #include <malloc.h>
 
 #include <algorithm>
 #include <vector>
 
+#include "io/scene_loader.h"
 #include "scene/scene_renderer.h"
 
 namespace sph::gl {
@@ -131,7 +134,7 @@ void BM_TeaFrame(benchmark::State& ioState) {
     glFinish();
     const PassTimes& t = bed.renderer->realistic()->times();
     sum.shadow += t.shadow, sum.caustics += t.caustics, sum.scene += t.scene, sum.fluidDepth += t.fluidDepth, sum.thickness += t.thickness;
-    sum.smooth += t.smooth, sum.composite += t.composite, sum.tonemap += t.tonemap;
+    sum.smooth += t.smooth, sum.composite += t.composite, sum.steam += t.steam, sum.tonemap += t.tonemap;
     ++frames;
   }
   const double n = std::max(frames, 1);
@@ -142,9 +145,45 @@ void BM_TeaFrame(benchmark::State& ioState) {
   ioState.counters["thickness_ms"] = sum.thickness / n;
   ioState.counters["smooth_ms"] = sum.smooth / n;
   ioState.counters["composite_ms"] = sum.composite / n;
+  ioState.counters["steam_ms"] = sum.steam / n;
   ioState.counters["tonemap_ms"] = sum.tonemap / n;
   ioState.counters["particles"] = bed.world->particles().size();
   ioState.SetLabel(view.quality.name);
+}
+
+void BM_PourFrame(benchmark::State& ioState) {
+  auto c = Context::createHeadless(1280, 720, false);
+  if (!c) return ioState.SkipWithError("no EGL context");
+  auto scene = loadScene(std::string(SPH_SCENES_DIR) + "/pour.json");
+  if (!scene) return ioState.SkipWithError(scene.message().c_str());
+  auto w = World::create(scene.value(), 2);
+  if (!w) return ioState.SkipWithError(w.message().c_str());
+  World& world = *w.value();
+  world.advanceTo(4.0);
+  auto r = SceneRenderer::create(world);
+  if (!r) return ioState.SkipWithError(r.message().c_str());
+  SceneRenderer& renderer = *r.value();
+  renderer.updatePoses(world.primitives());
+  const bool steam = ioState.range(1) != 0;
+  renderer.setAir(steam ? world.airField() : nullptr);
+  ViewOptions view;
+  view.look = Look::Tea;
+  view.quality = qualityPreset(ioState.range(0) == 0 ? "realtime" : "offline").value();
+  const OrbitCamera cam = renderer.defaultCamera();
+  const float radius = 0.5f * scene.value().fluid.spacing;
+  renderer.render(*c.value(), cam, world.particles(), radius, view, "");
+  renderer.realistic()->setProfiling(true);
+  double steamMs = 0.0;
+  int frames = 0;
+  for (auto _ : ioState) {
+    renderer.render(*c.value(), cam, world.particles(), radius, view, "");
+    glFinish();
+    steamMs += renderer.realistic()->times().steam;
+    ++frames;
+  }
+  ioState.counters["steam_ms"] = steamMs / std::max(frames, 1);
+  ioState.counters["particles"] = world.particles().size();
+  ioState.SetLabel(view.quality.name + (steam ? ", steam" : ", no steam"));
 }
 
 void minStat(benchmark::internal::Benchmark* ioB) {
@@ -155,6 +194,7 @@ void minStat(benchmark::internal::Benchmark* ioB) {
 BENCHMARK(BM_UploadRing)->Arg(100000)->Arg(1000000)->ArgName("N")->Apply(minStat);
 BENCHMARK(BM_UploadBufferSubData)->Arg(100000)->Arg(1000000)->ArgName("N")->Apply(minStat);
 BENCHMARK(BM_TeaFrame)->ArgsProduct({{10000, 100000}, {0, 1}})->ArgNames({"N", "offline"})->Apply(minStat);
+BENCHMARK(BM_PourFrame)->ArgsProduct({{0, 1}, {0, 1}})->ArgNames({"offline", "steam"})->Iterations(3)->Apply(minStat);
 BENCHMARK(BM_Frame)->ArgsProduct({{10000, 100000, 1000000}, {0, 1}})->ArgNames({"N", "icosphere"})->Apply(minStat);
 
 }  // namespace

@@ -1,10 +1,12 @@
 // Steam in the tea look, for real on Mesa (headless EGL): a cloud of mist over the cup brightens the
 // pixels where it stands against the room's darker wainscot, more with more mist and most when the sun is
 // behind it (droplets scatter forwards); it hides behind the cup and shows in front of it (the march
-// stops at the scene's depth); and nothing in the frame is non-finite, with no GL error.
+// stops at the scene's depth); and nothing in the frame is non-finite, with no GL error. The sphere view
+// colours by the heat effect's temperature.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -129,6 +131,25 @@ TEST(SteamLook, MistBehindTheCupIsHiddenAndInFrontOfItShows) {
   std::printf("the cup's wall: luminance %.4f bare, %.4f with mist behind, %.4f with mist in front\n", l0, lb, lf);
   EXPECT_NEAR(lb, l0, 1e-3 * l0) << "mist behind the porcelain must not show through it";
   EXPECT_GT(std::abs(lf - l0), 0.02 * l0) << "mist in front of the porcelain must change it";
+}
+
+TEST(SteamLook, SpheresColourByTheTeasTemperature) {
+  // Two blocks at 85 and 20 deg C with heat listed: the sphere view's value is each particle's
+  // temperature, and its range the two blocks'.
+  SceneDesc s = sph::test::blockScene({0, 0, 0}, {0.02f, 0.02f, 0.01f}, 0.005f);
+  s.blocks[0].temperature = 85.0f;
+  s.blocks.push_back({{0.03f, 0, 0}, {0.05f, 0.02f, 0.01f}, {0, 0, 0}});
+  s.blocks[1].temperature = 20.0f;
+  s.effects.push_back({"heat", {}});
+  auto world = test::makeWorld(s);
+  const ParticleStore& p = world->particles();
+  std::vector<SphereInstance> out(p.size());
+  const glm::vec2 range = SphereRenderer::writeInstances(world->pool(), p, ColourBy::Temperature,
+                                                         std::as_writable_bytes(std::span(out)));
+  EXPECT_FLOAT_EQ(range.x, 20.0f);
+  EXPECT_FLOAT_EQ(range.y, 85.0f);
+  for (uint32_t i = 0; i < p.size(); ++i)
+    EXPECT_EQ(out[i].value, p.floats(ParticleStore::kPosX)[i] < 0.025f ? 85.0f : 20.0f) << i;
 }
 
 }  // namespace

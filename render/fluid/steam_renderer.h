@@ -9,7 +9,7 @@
 //
 // Mist is liquid water in droplets of a few micrometres: its extinction per kilogram is 3 Q / (4 rho_w r)
 // with the extinction efficiency Q = 2 of droplets much larger than the wavelength (van de Hulst 1957,
-// "Light scattering by small particles", sec. 8.22), 500 m^2/kg at r = 3 um; they scatter, barely absorb
+// "Light scattering by small particles", sec. 8.22), 1000 m^2/kg at the default r = 1.5 um; they scatter, barely absorb
 // (albedo 1), mostly forwards.
 #pragma once
 

@@ -437,6 +437,10 @@ void readEffects(Reader& ioR, const Json& inJ, std::vector<EffectDesc>& outE) {
     auto values = effectValues(e, "");
     if (!values)
       for (const std::string& msg : values.errors()) ioR.error(p + msg.substr(0, msg.find(':')), msg.substr(msg.find(':') + 2));
+    // steam takes over heat's exchange with the air: heat must come first (World::create says so too).
+    if (e.type == "steam" && std::none_of(outE.begin(), outE.end(), [](const EffectDesc& inE) { return inE.type == "heat"; }))
+      ioR.error(p + "/type", "steam needs the heat effect listed before it (the tea's temperature sets what "
+                             "evaporates): add {\"type\": \"heat\"} ahead of it");
     outE.push_back(e);
   }
 }
