@@ -76,6 +76,8 @@ class AirGrid {
 
   /// The whole state, for checkpoints; load() checks sizes and finiteness and changes nothing on failure.
   void save(ByteWriter& ioW) const;
+  /// An upper bound of what save() writes [bytes].
+  std::size_t saveSize() const { return 256 + 17 * m_f.cells() + 4 * (m_u.size() + m_v.size() + m_w.size()); }
   bool load(ByteReader& ioR);
 
  private:

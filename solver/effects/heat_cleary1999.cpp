@@ -76,13 +76,8 @@ void HeatCleary1999::particlesAdded(ParticleStore& ioStore, uint32_t inFirst, ui
 }
 
 void HeatCleary1999::apply(const EffectContext& inCtx) {
-  if (m_last < 0.0) {
-    m_last = inCtx.time;
-    return;
-  }
-  const double elapsed = inCtx.time - m_last;
-  if (elapsed < m_p.interval * (1.0 - 1e-6)) return;
-  m_last = inCtx.time;
+  double elapsed = 0.0;
+  if (!m_clock.due(inCtx.time, m_p.interval, elapsed)) return;
   // Cleary & Monaghan's explicit limit for conduction, dt <= 0.1 rho c h^2 / k.
   const float limit = m_p.conductivity > 0.0f ? 0.1f * m_rho0 * m_p.heatCapacity * inCtx.h * inCtx.h / m_p.conductivity : 1e30f;
   const int steps = std::max(1, static_cast<int>(std::ceil(elapsed / limit)));
@@ -189,7 +184,7 @@ void HeatCleary1999::advance(const EffectContext& inCtx, float inDt) {
 
 std::vector<uint8_t> HeatCleary1999::state() const {
   ByteWriter w;
-  w.put(m_last);
+  w.put(m_clock.last());
   w.put(m_ledger);
   w.put<uint64_t>(m_solidT.size());
   w.putBytes(m_solidT.data(), m_solidT.size() * sizeof(float));
@@ -210,7 +205,9 @@ bool HeatCleary1999::validState(std::span<const uint8_t> inBytes) const {
 void HeatCleary1999::setState(std::span<const uint8_t> inBytes) {
   ByteReader r(inBytes);
   uint64_t n = 0;
-  r.get(m_last);
+  double last = -1.0;
+  r.get(last);
+  m_clock.setLast(last);
   r.get(m_ledger);
   r.get(n);
   r.getBytes(m_solidT.data(), m_solidT.size() * sizeof(float));

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "effects/effect.h"
+#include "effects/own_clock.h"
 
 namespace sph {
 
@@ -83,7 +84,7 @@ class HeatCleary1999 final : public Effect {
   float m_kappaAir = 1.0f, m_kappaWall = 1.0f;
   std::vector<ColliderDesc> m_solids;   ///< each collider's thermal properties
   std::vector<float> m_solidT;          ///< state: each collider's temperature
-  double m_last = -1.0;                 ///< state: time of the last step (-1: none yet)
+  OwnClock m_clock;                     ///< state
   Ledger m_ledger;                      ///< state
   double m_area = 0.0;
   bool m_airBySteam = false;

@@ -28,6 +28,7 @@
 #include "effects/effect.h"
 #include "effects/heat_cleary1999.h"
 #include "effects/moist_air.h"
+#include "effects/own_clock.h"
 #include "io/byte_stream.h"
 #include "sph/air_field.h"
 
@@ -81,13 +82,8 @@ class SteamStam1999 final : public Effect {
   EffectStage stage() const override { return EffectStage::Forces; }
   const AirField* airField() const override { return &m_grid.field(); }
   void apply(const EffectContext& inCtx) override {
-    if (m_last < 0.0) {
-      m_last = inCtx.time;
-      return;
-    }
-    const double elapsed = inCtx.time - m_last;
-    if (elapsed < m_p.interval * (1.0 - 1e-6)) return;
-    m_last = inCtx.time;
+    double elapsed = 0.0;
+    if (!m_clock.due(inCtx.time, m_p.interval, elapsed)) return;
     m_grid.resetBoundary();
     markMovingSolids(inCtx);
     markTea(inCtx);
@@ -97,7 +93,8 @@ class SteamStam1999 final : public Effect {
 
   std::vector<uint8_t> state() const override {
     ByteWriter w;
-    w.put(m_last);
+    w.bytes().reserve(sizeof(double) + m_grid.saveSize());  // one allocation for the grid's arrays
+    w.put(m_clock.last());
     m_grid.save(w);
     return w.bytes();
   }
@@ -109,7 +106,9 @@ class SteamStam1999 final : public Effect {
   }
   void setState(std::span<const uint8_t> inBytes) override {
     ByteReader r(inBytes);
-    r.get(m_last);
+    double last = -1.0;
+    r.get(last);
+    m_clock.setLast(last);
     m_grid.load(r);
   }
 
@@ -220,7 +219,7 @@ class SteamStam1999 final : public Effect {
   std::vector<Moving> m_moving;
   std::vector<uint32_t> m_count, m_cellOf;
   std::vector<float> m_velocity;
-  double m_last = -1.0;  ///< state: time of the last air step (-1: none yet)
+  OwnClock m_clock;  ///< state
 };
 
 /// The box steam covers: the still solids (the cup) and the blocks, and the emitters over the scene's

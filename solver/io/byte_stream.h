@@ -25,8 +25,12 @@ class ByteWriter {
     putBytes(&inValue, sizeof(T));
   }
   void putBytes(const void* inData, std::size_t inCount) {
-    const auto* p = static_cast<const uint8_t*>(inData);
-    m_bytes.insert(m_bytes.end(), p, p + inCount);
+    // resize and memcpy rather than insert: g++ 12 inlines insert's growth path into a false
+    // -Wstringop-overflow when the first value goes into an empty vector.
+    if (inCount == 0) return;
+    const std::size_t at = m_bytes.size();
+    m_bytes.resize(at + inCount);
+    std::memcpy(m_bytes.data() + at, inData, inCount);
   }
   void putString(const std::string& inText) {
     put<uint64_t>(inText.size());
