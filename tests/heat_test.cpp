@@ -154,6 +154,43 @@ TEST(Heat, EvaporationTakesItsLatentHeat) {
   EXPECT_NEAR(l.toAirLatent / l.toAirConvected, ratio, 0.1 * ratio);
 }
 
+TEST(Heat, SettingsThatWouldBlowUpAreRefusedWithTheFix) {
+  auto refused = [](SceneDesc inS, const char* inWhat) {
+    auto w = World::create(inS, 1);
+    ASSERT_FALSE(w.ok()) << inWhat;
+    EXPECT_NE(w.message().find(inWhat), std::string::npos) << w.message();
+  };
+  // Conduction that would need 10^4 sub-steps per interval.
+  refused(box(80.0f, 20.0f, 0.02f, {{"conductivity", 1e5f}, {"interval", 0.5f}}), "/effects/1/conductivity: ");
+  // Convection that would cool a surface particle past the air's temperature in one step.
+  refused(box(80.0f, 20.0f, 0.02f, {{"convection", 1e5f}}), "/effects/1/convection: ");
+  // A solid whose surface conducts so well that the first step overshoots.
+  SceneDesc s = box(80.0f, 20.0f, 0.02f, {{"conductivity", 1e4f}});
+  s.colliders[0].heatCapacity = 10.0f;
+  s.colliders[0].conductivity = 1e4f;
+  refused(s, "/effects/1/interval: the exchange with /colliders/0");
+}
+
+TEST(Heat, ASolidOfLittleHeatCapacityNeitherOvershootsNorLosesHeat) {
+  // 0.05 J/K of box against 40 g of water at 80 deg C: within a step the box would pass the water's
+  // temperature; the exchange is slowed instead, and heat is still conserved.
+  SceneDesc s = box(80.0f, 80.0f, 0.04f, {{"conductivity", 50.0f}, {"convection", 0.0f}, {"evaporation", 0.0f}});
+  s.colliders[0].heatCapacity = 0.05f;
+  auto w = make(s);
+  double mass = 0.0;
+  const double e0 = thermalEnergy(*w, mass) + 0.05 * 20.0;
+  float last = 20.0f;
+  for (int k = 1; k <= 10; ++k) {
+    w->advanceTo(0.1 * k);
+    const float solid = heatOf(*w).solidTemperature(0);
+    EXPECT_GE(solid, last - 1e-3f) << "the box only warms";
+    EXPECT_LE(solid, 80.0f + 1e-3f) << "and never past the water";
+    last = solid;
+  }
+  EXPECT_GT(last, 70.0f) << "it reaches the water's temperature";
+  EXPECT_NEAR(thermalEnergy(*w, mass) + 0.05 * last, e0, 1e-4 * e0);
+}
+
 TEST(Heat, ASceneWithoutItHasNoTemperature) {
   SceneDesc s = box(80.0f, 20.0f, 0.02f, {});
   s.effects.pop_back();

@@ -100,8 +100,11 @@ TEST(Steam, SolidsAreWallsToTheAir) {
   EXPECT_GT(solid, 0u);
   w->advanceTo(1.0);
   // Nothing lives inside the walls.
-  for (std::size_t c = 0; c < air.cells(); ++c)
-    if (air.solid[c]) EXPECT_EQ(air.mist[c], 0.0f) << c;
+  for (std::size_t c = 0; c < air.cells(); ++c) {
+    if (air.solid[c]) {
+      EXPECT_EQ(air.mist[c], 0.0f) << c;
+    }
+  }
 }
 
 TEST(Steam, ARestoredRunContinuesExactly) {
@@ -139,6 +142,15 @@ TEST(Steam, NeedsHeatListedBeforeIt) {
   ASSERT_FALSE(w.ok());
   EXPECT_NE(w.message().find("/effects/1"), std::string::npos) << w.message();
   EXPECT_NE(w.message().find("heat"), std::string::npos) << w.message();
+}
+
+TEST(Steam, AGridTooFineForTheSceneIsRefusedWithTheFix) {
+  SceneDesc s = hotBox();
+  s.effects[2].params = {{"cell", 0.001f}, {"rise", 10.0f}};
+  auto w = World::create(s, 1);
+  ASSERT_FALSE(w.ok());
+  EXPECT_NE(w.message().find("/effects/2: steam's grid over the scene's solids would have"), std::string::npos) << w.message();
+  EXPECT_NE(w.message().find("raise its cell"), std::string::npos) << w.message();
 }
 
 TEST(Steam, ASceneWithoutItHasNoAir) {

@@ -97,7 +97,7 @@ Result<std::unique_ptr<Effect>> createEffect(const EffectDesc& inDesc, const Eff
   auto made = findEffect(inDesc.type)->create(values.value(), inSetup);
   if (!made) {
     Errors errors;
-    for (const std::string& e : made.errors()) errors.push_back(inWhere + ": " + e);
+    for (const std::string& e : made.errors()) errors.push_back(inWhere + (e.starts_with("/") ? "" : ": ") + e);
     return errors;
   }
   return made;

@@ -152,9 +152,11 @@ void HeatCleary1999::advance(const EffectContext& inCtx, float inDt) {
     if (solid.heatCapacity <= 0.0f) continue;
     const Primitive& prim = inCtx.prims[b];
     const float skin = 0.5f * m_spacing / solid.conductivity, tb = m_solidT[b];
-    std::vector<double> in(blocks, 0.0);
+    std::vector<double> conductance(blocks, 0.0);
+    m_ua.resize(v.n);
     inCtx.pool.parallelFor(v.n, kStreamBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
       for (uint32_t i = inBegin; i < inEnd; ++i) {
+        m_ua[i] = 0.0f;
         if (!(clearance[i] < inCtx.h)) continue;
         float d[5];
         Vec3 n[5];
@@ -166,7 +168,21 @@ void HeatCleary1999::advance(const EffectContext& inCtx, float inDt) {
           const float contact = v.vol[i] * std::abs(inCtx.wallTable.dphi(std::max(d[k], 0.0f))) / m_kappaWall;
           ua += contact / (dc / m_p.conductivity + skin);
         }
-        const float q = ua * (tb - temp[i]);
+        m_ua[i] = ua;
+        conductance[inBlock] += ua;
+      }
+    });
+    // A solid of little heat capacity under much contact would overshoot in one explicit step: the
+    // exchange is then slowed to half of what would bring it to its contacts' temperature within the
+    // step, on both sides, so heat is still conserved (the step: create() bounds the particles' side).
+    double sumUa = 0.0;
+    for (double g : conductance) sumUa += g;
+    const float slow = sumUa * inDt > 0.5 * solid.heatCapacity ? static_cast<float>(0.5 * solid.heatCapacity / (sumUa * inDt)) : 1.0f;
+    std::vector<double> in(blocks, 0.0);
+    inCtx.pool.parallelFor(v.n, kStreamBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+      for (uint32_t i = inBegin; i < inEnd; ++i) {
+        if (m_ua[i] == 0.0f) continue;
+        const float q = slow * m_ua[i] * (tb - temp[i]);
         rate[i] += q / (v.m[i] * c);
         in[inBlock] += double(q) * inDt;
       }
@@ -220,6 +236,34 @@ Result<std::unique_ptr<Effect>> makeHeatCleary1999(const std::vector<float>& inV
   p.convection = inValues.at(2);
   p.evaporation = inValues.at(3);
   p.interval = inValues.at(4);
+  // Explicit steps must stay stable: conduction sub-steps at Cleary & Monaghan's limit (not too many of
+  // them), and a particle's exchange with the air and with a solid must not overshoot within a step.
+  // The evaporative flux, linearised, adds about 40 h_c near 100 deg C (L h_m d rho_sat / dT).
+  Errors errors;
+  const SceneDesc& s = inSetup.scene;
+  const double rho = s.fluid.restDensity, spacing = s.fluid.spacing, heat = rho * p.heatCapacity * spacing;
+  if (p.conductivity > 0.0f) {
+    const double limit = 0.1 * rho * p.heatCapacity * double(inSetup.h) * inSetup.h / p.conductivity;
+    if (p.interval / limit > 1000.0)
+      errors.push_back("/conductivity: " + std::to_string(p.conductivity) + " W/(m K) at this spacing needs " +
+                       std::to_string(static_cast<long long>(p.interval / limit)) +
+                       " conduction sub-steps per interval (at most 1000); lower conductivity or interval");
+  }
+  const double air = p.convection * (1.0 + 40.0 * p.evaporation) * p.interval / heat;
+  if (air > 0.5)
+    errors.push_back("/convection: with evaporation " + std::to_string(p.evaporation) + " it would cool a surface "
+                     "particle by " + std::to_string(air) + " of its excess over the air in one step (at most 0.5); "
+                     "lower convection, evaporation or interval");
+  for (std::size_t b = 0; b < s.colliders.size(); ++b) {
+    const ColliderDesc& c = s.colliders[b];
+    if (c.heatCapacity <= 0.0f) continue;
+    const double u = 1.0 / (0.5 * spacing / std::max(p.conductivity, 1e-6f) + 0.5 * spacing / c.conductivity);
+    if (u * p.interval / heat > 0.5)
+      errors.push_back("/interval: the exchange with /colliders/" + std::to_string(b) + " (conductivity " +
+                       std::to_string(c.conductivity) + ") would overshoot a touching particle's temperature in one "
+                       "step; lower interval or the conductivities");
+  }
+  if (!errors.empty()) return errors;
   return std::unique_ptr<Effect>(std::make_unique<HeatCleary1999>(p, inSetup));
 }
 

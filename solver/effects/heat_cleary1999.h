@@ -88,6 +88,7 @@ class HeatCleary1999 final : public Effect {
   Ledger m_ledger;                      ///< state
   double m_area = 0.0;
   bool m_airBySteam = false;
+  std::vector<float> m_ua;              ///< scratch: each particle's conductance to the solid in turn
 };
 
 }  // namespace sph
