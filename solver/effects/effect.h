@@ -50,7 +50,7 @@ struct EffectSetup {
   const SceneDesc& scene;
   const std::vector<Primitive>& prims;  ///< the solids at their t = 0 pose
   float h;                              ///< support radius [m]
-  /// The effects listed before this one (an effect that builds on another finds its columns in store).
+  /// The effects listed before this one, for an effect that builds on another (steam on heat).
   const std::vector<std::unique_ptr<class Effect>>& earlier;
 };
 

@@ -17,9 +17,9 @@
 //      grid the room's air takes it (and the vapour has left the grid).
 //   4. the grid's step: buoyancy, projection, transport, condensation into mist
 //
-// The heat effect must be listed before steam: it computes what evaporates. The grid covers the
-// solids' and blocks' bounds over the scene's motion (the keyframed poses), padded by `margin` on every
-// side and by `rise` above.
+// The heat effect must be listed before steam: its temperatures and surface areas drive the exchange. The
+// grid covers the still solids, the blocks and the emitters over the keyframed poses (regionOf), padded
+// by `margin` on every side, with `rise` above the still solids.
 #include <algorithm>
 #include <cmath>
 
