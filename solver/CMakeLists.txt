@@ -22,6 +22,7 @@ add_library(sph_solver STATIC
   io/scene_loader.cpp
   io/frame_writer.cpp
   io/checkpoint.cpp
+  io/input_log.cpp
   io/stl_loader.cpp
   geometry/triangle_mesh.cpp
   world.cpp

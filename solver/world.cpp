@@ -60,6 +60,47 @@ NonFiniteParticles World::nonFiniteParticles() const {
   return out;
 }
 std::vector<uint8_t> World::saveState() const { return m_impl->saveState(); }
+
+Result<bool> World::steer(std::size_t inCollider, float inDegrees, float inSeconds) {
+  std::vector<ColliderDesc>& colliders = m_impl->m_scene.colliders;
+  if (inCollider >= colliders.size() || !colliders[inCollider].motion.active())
+    return Errors{"steer: collider " + std::to_string(inCollider) + " has no motion to steer (give it \"motion\" keys)"};
+  if (!std::isfinite(inDegrees) || std::abs(inDegrees) > 3600.0f || !(inSeconds > 0.0f) || !(inSeconds <= 100.0f))
+    return Errors{"steer: the angle must be finite within +-3600 degrees and the time in (0, 100] s"};
+  MotionDesc& m = colliders[inCollider].motion;
+  const double now = m_impl->m_time;
+  float deg = 0.0f, rate = 0.0f;
+  m.at(now, deg, rate);
+  // Keys from now on give way to the hand: from the angle now to the new one, then held.
+  std::erase_if(m.keys, [&](const std::pair<float, float>& inK) { return double(inK.first) >= now; });
+  const float t0 = static_cast<float>(now);
+  if (m.keys.empty() || m.keys.back().first < t0) m.keys.emplace_back(t0, deg);
+  const float t1 = std::nextafter(std::max(t0 + inSeconds, t0), 1e30f);
+  m.keys.emplace_back(t1, inDegrees);
+  return true;
+}
+
+float World::angle(std::size_t inCollider) const {
+  const std::vector<ColliderDesc>& colliders = m_impl->m_scene.colliders;
+  if (inCollider >= colliders.size()) return 0.0f;
+  float deg = 0.0f, rate = 0.0f;
+  colliders[inCollider].motion.at(m_impl->m_time, deg, rate);
+  return deg;
+}
+
+void World::refill() {
+  for (Emitter& e : m_impl->m_emitters) {
+    Emitter::Progress p = e.progress();
+    p.emitted = 0.0;
+    p.travelled = 0.0f;
+    e.setProgress(p);
+  }
+}
+
+void World::removeAllParticles() {
+  const std::vector<uint8_t> keep(m_impl->m_store.size(), 0);
+  m_impl->m_store.compact(keep);
+}
 Result<bool> World::restoreState(std::span<const uint8_t> inBytes) { return m_impl->restoreState(inBytes); }
 
 namespace {

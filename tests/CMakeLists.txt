@@ -29,6 +29,7 @@ add_executable(sph_tests
   non_finite_test.cpp
   heat_test.cpp
   steam_test.cpp
+  input_log_test.cpp
 )
 target_link_libraries(sph_tests PRIVATE sph_solver GTest::gtest GTest::gtest_main)
 target_compile_definitions(sph_tests PRIVATE SPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

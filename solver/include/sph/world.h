@@ -101,6 +101,18 @@ class World {
   /// wrong and leave the world as it was.
   Result<bool> restoreState(std::span<const uint8_t> inBytes);
 
+  // A hand on the scene (the viewer's controls; io/input_log.h records and replays them). Each acts at
+  // time(), between steps, so the same calls at the same times give the same run.
+  /// Collider k, which must have a motion, turns from its angle now to inDegrees over inSeconds and holds
+  /// there: its keyframes from now on are replaced (its emitters follow the angle as before).
+  Result<bool> steer(std::size_t inCollider, float inDegrees, float inSeconds = 0.1f);
+  /// The motion angle of collider k now [deg] (0 without a motion).
+  float angle(std::size_t inCollider) const;
+  /// Every emitter may emit its whole volume again (the pot refilled).
+  void refill();
+  /// Removes every particle (the cup emptied, the spills wiped).
+  void removeAllParticles();
+
   class Impl;
 
  private:

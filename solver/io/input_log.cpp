@@ -1,0 +1,110 @@
+// The input log's text format and its replay (see input_log.h).
+#include "io/input_log.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "sph/world.h"
+
+namespace sph {
+
+namespace {
+constexpr const char* kHeader = "teapour input log 1";
+}  // namespace
+
+std::string formatInputLog(const InputLog& inLog) {
+  std::string out = std::string(kHeader) + "\n";
+  char line[128];
+  for (const InputEvent& e : inLog.events) {
+    switch (e.kind) {
+      case InputEvent::Kind::Tilt:
+        std::snprintf(line, sizeof line, "%.17g tilt %d %.9g\n", e.time, e.collider, double(e.degrees));
+        break;
+      case InputEvent::Kind::Refill: std::snprintf(line, sizeof line, "%.17g refill\n", e.time); break;
+      case InputEvent::Kind::Empty: std::snprintf(line, sizeof line, "%.17g empty\n", e.time); break;
+    }
+    out += line;
+  }
+  return out;
+}
+
+Result<InputLog> parseInputLog(const std::string& inText, const std::string& inFileName) {
+  std::istringstream in(inText);
+  std::string line;
+  Errors errors;
+  InputLog log;
+  if (!std::getline(in, line) || line != kHeader)
+    return Errors{inFileName + ": line 1: expected \"" + kHeader + "\" (not an input log written by teapour_view --record)"};
+  int number = 1;
+  double last = 0.0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty()) continue;
+    const std::string where = inFileName + ": line " + std::to_string(number) + ": ";
+    std::istringstream words(line);
+    InputEvent e;
+    std::string kind, extra;
+    if (!(words >> e.time) || !std::isfinite(e.time) || e.time < 0.0) {
+      errors.push_back(where + "expected a time in seconds >= 0 first, found \"" + line + "\"");
+      continue;
+    }
+    if (e.time < last) {
+      errors.push_back(where + "times must not decrease (the line before is at " + std::to_string(last) + " s)");
+      continue;
+    }
+    last = e.time;
+    words >> kind;
+    if (kind == "tilt") {
+      e.kind = InputEvent::Kind::Tilt;
+      if (!(words >> e.collider >> e.degrees) || e.collider < 0 || !std::isfinite(e.degrees) || std::abs(e.degrees) > 3600.0f) {
+        errors.push_back(where + "expected \"tilt <collider index> <degrees within +-3600>\"");
+        continue;
+      }
+    } else if (kind == "refill") {
+      e.kind = InputEvent::Kind::Refill;
+    } else if (kind == "empty") {
+      e.kind = InputEvent::Kind::Empty;
+    } else {
+      errors.push_back(where + "unknown event \"" + kind + "\"; valid: tilt, refill, empty");
+      continue;
+    }
+    if (words >> extra) {
+      errors.push_back(where + "unexpected \"" + extra + "\" after the event");
+      continue;
+    }
+    log.events.push_back(e);
+  }
+  if (!errors.empty()) return errors;
+  return log;
+}
+
+Result<InputLog> readInputLog(const std::string& inPath) {
+  std::ifstream in(inPath, std::ios::binary);
+  if (!in) return Errors{inPath + ": cannot open the input log (check the path)"};
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseInputLog(text.str(), inPath);
+}
+
+Result<bool> applyInput(World& ioWorld, const InputEvent& inEvent) {
+  switch (inEvent.kind) {
+    case InputEvent::Kind::Tilt: return ioWorld.steer(static_cast<std::size_t>(inEvent.collider), inEvent.degrees);
+    case InputEvent::Kind::Refill: ioWorld.refill(); return true;
+    case InputEvent::Kind::Empty: ioWorld.removeAllParticles(); return true;
+  }
+  return true;
+}
+
+Result<bool> applyInputs(World& ioWorld, const InputLog& inLog, std::size_t& ioNext) {
+  while (ioNext < inLog.events.size() && inLog.events[ioNext].time <= ioWorld.time() + 1e-9) {
+    if (auto ok = applyInput(ioWorld, inLog.events[ioNext]); !ok)
+      return Errors{"input event " + std::to_string(ioNext + 1) + " at " + std::to_string(inLog.events[ioNext].time) +
+                    " s: " + ok.message().substr(0, ok.message().size() - 1)};
+    ++ioNext;
+  }
+  return true;
+}
+
+}  // namespace sph
