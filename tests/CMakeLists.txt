@@ -127,6 +127,11 @@ if(SPH_BUILD_RENDER)
   sph_expect_test(gl.render_spheres_frames gl 0 "GL errors: 0" FILE ${CMAKE_CURRENT_BINARY_DIR}/gl_sphere_frames/frame_00001.png
                   COMMAND $<TARGET_FILE:teapour_render> ${SCENES}/hydrostatic_tank.json --look spheres --duration 0.1 --fps 10
                           --width 160 --height 120 --no-mp4 --out ${CMAKE_CURRENT_BINARY_DIR}/gl_sphere_frames)
+  # The hand's pour live in the viewer (a scripted input log, recorded) and replayed headless: the same state.
+  add_test(NAME gl.replay_matches_live COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_matches_live.sh
+           $<TARGET_FILE:teapour_view> $<TARGET_FILE:teapour_render> ${SCENES}/pour.json ${DATA}/hand_pour.inputs
+           ${CMAKE_CURRENT_BINARY_DIR}/replay_matches_live)
+  set_tests_properties(gl.replay_matches_live PROPERTIES LABELS gl)
   sph_expect_test(gl.render_bad_quality gl 2 "--quality: ultra not in {offline,realtime}"
                   COMMAND $<TARGET_FILE:teapour_render> ${SCENES}/dam_break.json --quality ultra)
   sph_expect_test(gl.render_bad_option gl 2 "--width: Value 3 not in range 16 to 8192"

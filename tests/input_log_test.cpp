@@ -135,10 +135,15 @@ TEST(InputLog, BadLogsAreRefusedWithTheLine) {
   const std::string m = bad.message();
   EXPECT_NE(m.find("b.inputs: line 3: times must not decrease"), std::string::npos) << m;
   EXPECT_NE(m.find("b.inputs: line 4: expected a time in seconds"), std::string::npos) << m;
-  EXPECT_NE(m.find("b.inputs: line 5: unknown event \"pour\"; valid: tilt, refill, empty"), std::string::npos) << m;
+  EXPECT_NE(m.find("b.inputs: line 5: unknown event \"pour\"; valid: tilt, refill, empty, end"), std::string::npos) << m;
   EXPECT_NE(m.find("b.inputs: line 6: expected \"tilt <collider index> <degrees"), std::string::npos) << m;
   EXPECT_NE(m.find("b.inputs: line 7: unexpected \"now\""), std::string::npos) << m;
   EXPECT_FALSE(readInputLog("/nonexistent/x.inputs").ok());
+  EXPECT_NE(parseInputLog("teapour input log 1\n1 end\n2 refill\n", "c.inputs").message().find("line 3: nothing may follow"),
+            std::string::npos);
+  const auto ended = parseInputLog("teapour input log 1\n0.5 refill\n2.25 end\n", "d.inputs");
+  ASSERT_TRUE(ended.ok()) << ended.message();
+  EXPECT_EQ(ended.value().end, 2.25);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "capture/frame_capture.h"
 #include "load_scene.h"
 #include "io/frame_writer.h"
+#include "io/input_log.h"
 #include "io/scene_loader.h"
 #include "particles/particle_store.h"
 #include "scene/scene_renderer.h"
@@ -26,6 +27,8 @@ struct Options {
   double fps = -1;
   bool noMp4 = false, noText = false;
   std::vector<std::string> meshes;
+  std::string replay;
+  sph::InputLog inputs;
   int look = 1, quality = 0, mode = 0, colour = 0;  // indices into the choices below
 };
 
@@ -52,6 +55,9 @@ void addOptions(CLI::App& ioApp, Options& ioO) {
   ioApp.add_flag("--no-mp4", ioO.noMp4, "PNG frames only");
   ioApp.add_flag("--no-text", ioO.noText, "leave out the time and particle count in the corner");
   ioApp.add_option("--mesh", ioO.meshes, "draw an STL model (binary or ASCII) in the scene; repeatable");
+  ioApp.add_option("--replay", ioO.replay,
+                   "an input log (teapour_view --record): the hand's events at their frames, to the recording's end")
+      ->check(CLI::ExistingFile);
 }
 
 sph::gl::ViewOptions viewOf(const Options& inO) {
@@ -117,13 +123,20 @@ int renderFrames(sph::World& ioWorld, const Options& inO, const sph::gl::ViewOpt
   if (auto ok = capture.open(outDir, width, height, s.frameRate, mp4Path); !ok) return fail(ok.message(), sph::cli::kOutputFailure);
   std::printf("%s: %u particles, %dx%d, %s\n", s.name.c_str(), ioWorld.particles().size(), width, height,
               ctx.value()->description().c_str());
-  const sph::FrameTimes times{s.duration, s.frameRate};
+  // A replay ends where its recording did, in double (a float duration would shift the last frame).
+  const bool toEnd = !inO.replay.empty() && inO.inputs.end >= 0.0 && inO.common.duration <= 0;
+  const sph::FrameTimes times{toEnd ? inO.inputs.end : double(s.duration), s.frameRate};
   const int frames = times.count();
   const sph::gl::OrbitCamera camera = renderer.value()->defaultCamera();
   const auto start = std::chrono::steady_clock::now();
   double renderMs = 0;
+  std::size_t nextInput = 0;
   for (int f = 0; f <= frames; ++f) {
-    if (f > 0) ioWorld.advanceTo(times.time(f));
+    if (f > 0) {
+      // A replay's events act at the frame boundary the viewer applied them at, before the frame.
+      if (auto ok = sph::applyInputs(ioWorld, inO.inputs, nextInput); !ok) return fail(ok.message());
+      ioWorld.advanceTo(times.time(f));
+    }
     renderer.value()->updatePoses(ioWorld.primitives());
     const auto r0 = std::chrono::steady_clock::now();
     char text[128];
@@ -144,6 +157,9 @@ int renderFrames(sph::World& ioWorld, const Options& inO, const sph::gl::ViewOpt
               renderMs / (frames + 1), errors);
   const std::string mp4Note = !mp4 ? " (MP4 off: --no-mp4)" : mp4Path.empty() ? " (ffmpeg not found: no MP4)" : " and " + mp4Path;
   std::printf("output: %s/frame_*.png%s\n", outDir.c_str(), mp4Note.c_str());
+  if (!inO.replay.empty())
+    std::printf("replayed %s: t = %.4f s, %u particles, final state hash %016llx\n", inO.replay.c_str(), ioWorld.time(),
+                ioWorld.particles().size(), static_cast<unsigned long long>(ioWorld.stateHash()));
   return errors == 0 ? 0 : 1;
 }
 
@@ -161,6 +177,13 @@ int main(int argc, char** argv) {
   if (const int status = sph::cli::parse(app, argc, argv); status >= 0) return status;
   std::optional<sph::SceneDesc> scene = sph::cli::loadSceneOrReport(o.common);
   if (!scene) return sph::cli::kBadInput;
+  if (!o.replay.empty()) {
+    // The viewer stepped the scene's own frames; another rate would land on other times.
+    if (o.fps > 0) return fail("--fps: a replay runs at the scene's frame rate, as it was recorded; leave --fps out");
+    auto log = sph::readInputLog(o.replay);
+    if (!log) return fail(log.message().substr(0, log.message().size() - 1));
+    o.inputs = std::move(log.value());
+  }
   if (o.fps > 0) scene.value().frameRate = float(o.fps);
   auto world = sph::World::create(scene.value(), o.common.threads);
   if (!world) {

@@ -19,6 +19,8 @@
 
 #include "capture/frame_capture.h"
 #include "load_scene.h"
+#include "io/frame_writer.h"
+#include "io/input_log.h"
 #include "io/scene_loader.h"
 #include "particles/particle_store.h"
 #include "core/parallel.h"
@@ -46,30 +48,78 @@ struct Shared {
   sph::AirField filledAir;       // the steam's air with that region (empty without steam)
   double simTime = 0, stepMs = 0, simPerWall = 0;
   std::vector<sph::Primitive> poses;  // the colliders as the simulation last left them (moving bodies)
+  sph::StageTimes stages;             // the last frame's, for the panel
+  // The hand (io/input_log.h): what the GL thread asks for waits here, and the simulation applies it at
+  // its next frame boundary and logs it with that time, so a replay of the log reaches the same state.
+  std::vector<sph::InputEvent> pending;
+  sph::InputLog log;
+  int hand = -1;          // the collider the hand tilts (the first emitter's, with a motion); -1: none
+  float angle = 0.0f;     // its angle now [deg]
+  float pouring = 0.0f;   // the angle its emitter starts to pour at
+  double stopAt = -1.0;   // --quit-at: the simulation advances no further than this
+  bool stopped = false;   // it has reached stopAt
+  bool filledFinal = false;  // the filled region holds the state it stopped at
+  bool lockstep = false;     // --record: every simulated frame is handed over (drawn) before the next
+  bool handedOver = true;    // the GL thread has taken the last simulated frame
+  uint64_t hash = 0;      // the state hash when it stopped
+  uint32_t particles = 0;
 };
 
-void simulate(const sph::SceneDesc& inScene, int inThreads, Shared& ioShared) {
+/// The collider a hand tilts: the first emitter's body when that has a motion.
+int handCollider(const sph::SceneDesc& inScene) {
+  for (const sph::EmitterDesc& e : inScene.emitters)
+    if (e.collider >= 0 && inScene.colliders[e.collider].motion.active()) return e.collider;
+  return -1;
+}
+
+void simulate(const sph::SceneDesc& inScene, int inThreads, const sph::InputLog* inScript, Shared& ioShared) {
   auto created = sph::World::create(inScene, inThreads);
   std::unique_ptr<sph::World> world = std::move(created.value());
-  const auto wallStart = Clock::now();
+  auto wallStart = Clock::now();
   double simStart = 0;
+  // Frames at the scene's rate, each landing on frame / rate (as teapour_render --replay steps them).
+  const sph::FrameTimes frames{1e30, inScene.frameRate};
+  int frame = 0;
+  std::size_t scripted = 0;
   while (true) {
     bool advance = false;
     {
       std::unique_lock lock(ioShared.mutex);
-      ioShared.wake.wait_for(lock, std::chrono::milliseconds(ioShared.paused ? 50 : 0));
+      ioShared.wake.wait_for(lock, std::chrono::milliseconds(ioShared.paused || ioShared.stopped ? 50 : 0));
       if (ioShared.quit) return;
       if (ioShared.reset) {
         ioShared.reset = false;
         world = std::move(sph::World::create(inScene, inThreads).value());
-        simStart = 0;
+        simStart = 0, frame = 0, scripted = 0;
+        wallStart = Clock::now();
+        ioShared.log = {};
+        ioShared.pending.clear();
       }
-      advance = !ioShared.paused || ioShared.stepOnce;
+      // A script's events come due as if by hand.
+      while (inScript && scripted < inScript->events.size() && inScript->events[scripted].time <= world->time() + 1e-9)
+        ioShared.pending.push_back(inScript->events[scripted++]);
+      for (sph::InputEvent e : ioShared.pending) {
+        e.time = world->time();
+        if (auto ok = sph::applyInput(*world, e); ok) ioShared.log.events.push_back(e);
+        else std::fprintf(stderr, "teapour_view: %s", ok.message().c_str());
+      }
+      ioShared.pending.clear();
+      const bool atStop = ioShared.stopAt >= 0.0 && world->time() >= ioShared.stopAt - 1e-9;
+      if (atStop && !ioShared.stopped) {
+        ioShared.stopped = true;
+        ioShared.hash = world->stateHash();
+        ioShared.particles = world->particles().size();
+      }
+      advance = (!ioShared.paused || ioShared.stepOnce) && !atStop && (!ioShared.lockstep || ioShared.handedOver);
       ioShared.stepOnce = false;
     }
     if (advance) {
       world->resetStageTimes();
-      world->advanceTo(world->time() + 1.0 / inScene.frameRate);
+      world->advanceTo(frames.time(++frame));
+    }
+    if (advance) {
+      std::lock_guard lock(ioShared.mutex);
+      ioShared.handedOver = false;
     }
     std::lock_guard lock(ioShared.mutex);
     ioShared.poses = world->primitives();
@@ -78,6 +128,7 @@ void simulate(const sph::SceneDesc& inScene, int inThreads, Shared& ioShared) {
       ioShared.filledRange = sph::gl::SphereRenderer::writeInstances(world->pool(), world->particles(), ioShared.colour,
                                                                     ioShared.offered.bytes);
       ioShared.filled = ioShared.offered;
+      ioShared.filledFinal = ioShared.stopped;
       ioShared.filledCount = world->particles().size();
       // A copy of the positions (12 bytes a particle) lets the GL thread shape the tea's ellipsoids
       // without reading the write-only ring.
@@ -95,6 +146,8 @@ void simulate(const sph::SceneDesc& inScene, int inThreads, Shared& ioShared) {
       ioShared.offered = {};
     }
     const sph::StageTimes& t = world->stageTimes();
+    ioShared.stages = t;
+    if (ioShared.hand >= 0) ioShared.angle = world->angle(std::size_t(ioShared.hand));
     ioShared.simTime = world->time();
     if (t.steps > 0) ioShared.stepMs = t.total / double(t.steps);
     const double wall = std::chrono::duration<double>(Clock::now() - wallStart).count();
@@ -115,7 +168,8 @@ struct ViewerOptions {
   int look = 1, quality = 0;  // indices into the choices of addOptions
   bool debug = false;
   double quitAfter = -1;  // wall seconds; for scripted runs and tests
-  std::string screenshot;
+  double quitAt = -1;     // simulated seconds
+  std::string screenshot, record, script;
 };
 
 void addOptions(CLI::App& ioApp, ViewerOptions& ioO) {
@@ -125,17 +179,39 @@ void addOptions(CLI::App& ioApp, ViewerOptions& ioO) {
   sph::cli::addChoice(ioApp, "--quality", ioO.quality, {"realtime", "offline"}, "the tea look's preset (default realtime)");
   ioApp.add_flag("--debug", ioO.debug, "a GL debug context (KHR_debug messages)");
   ioApp.add_option("--quit-after", ioO.quitAfter, "close after this many wall seconds")->check(CLI::Range(1e-3, 1e6));
-  ioApp.add_option("--screenshot", ioO.screenshot, "with --quit-after: the last frame as this PNG");
+  ioApp.add_option("--screenshot", ioO.screenshot, "with --quit-after or --quit-at: the last frame as this PNG");
+  ioApp.add_option("--quit-at", ioO.quitAt, "close when the simulation reaches this time [s], printing its state hash")
+      ->check(CLI::Range(1e-3, 1e6));
+  ioApp.add_option("--record", ioO.record,
+                   "write what is shown to this MP4 (one video frame per simulated frame) and the hand's input log "
+                   "beside it (.inputs), for teapour_render --replay");
+  ioApp.add_option("--script", ioO.script, "play an input log's events as if by hand (tests, demos)")
+      ->check(CLI::ExistingFile);
   ioApp.footer("mouse: left drag orbit, right drag or shift+left pan, wheel zoom\n"
                "keys: space pause, N single frame, R reset, T tea/spheres, Q quality, K caustics, M sphere mode,\n"
-               "      C colouring, S screenshot, Esc quit");
+               "      C colouring, S screenshot, Esc quit; the hand: Up/Down tilt the pot 5 degrees, F refill, E empty");
 }
 
 void onKey(GLFWwindow* inWin, int inKey, int, int inAction, int) {
-  if (inAction != GLFW_PRESS) return;
+  if (inAction != GLFW_PRESS && inAction != GLFW_REPEAT) return;
   Input& in = *static_cast<Input*>(glfwGetWindowUserPointer(inWin));
   std::lock_guard lock(in.shared->mutex);
+  Shared& sh = *in.shared;
+  // The hand: the first tilt takes the pot from its keyframes; each press turns it 5 degrees more.
+  auto tilt = [&](float inBy) {
+    if (sh.hand < 0) return;
+    const float from = sh.pending.empty() || sh.pending.back().kind != sph::InputEvent::Kind::Tilt ? sh.angle : sh.pending.back().degrees;
+    sh.pending.push_back({sph::InputEvent::Kind::Tilt, 0.0, sh.hand, std::clamp(from + inBy, -10.0f, 120.0f)});
+  };
+  if (inKey == GLFW_KEY_UP || inKey == GLFW_KEY_DOWN) {
+    tilt(inKey == GLFW_KEY_UP ? 5.0f : -5.0f);
+    sh.wake.notify_all();
+    return;
+  }
+  if (inAction != GLFW_PRESS) return;
   switch (inKey) {
+    case GLFW_KEY_F: sh.pending.push_back({sph::InputEvent::Kind::Refill}); break;
+    case GLFW_KEY_E: sh.pending.push_back({sph::InputEvent::Kind::Empty}); break;
     case GLFW_KEY_SPACE: in.shared->paused = !in.shared->paused; break;
     case GLFW_KEY_N: in.shared->paused = true, in.shared->stepOnce = true; break;
     case GLFW_KEY_R: in.shared->reset = true; break;
@@ -189,12 +265,21 @@ struct Drawn {
   std::vector<float> xyz;  // its positions, for the tea's ellipsoids
   sph::AirField air;       // the steam's air of the same frame
   bool fresh = false;      // taken this frame: its ellipsoids are still to be made
+  bool final = false;      // the state the simulation stopped at (--quit-at)
 };
 
 /// Takes the newest filled region, releases a returned one, and offers the simulation a free region when
 /// it has none (acquire waits for the region's fence: the GPU is done with it before it is written).
 void exchangeRegions(sph::gl::SceneRenderer& ioRenderer, Shared& ioShared, uint32_t inInitialCount, Drawn& ioDrawn) {
-  bool offer = false;
+  bool offer = false, took = false;
+  // A frame counts as handed over (--record's lockstep) once it is sure to be drawn: after the ring's
+  // growth below, which drops what it held.
+  auto handOver = [&]() {
+    if (!took || ioDrawn.region.index < 0) return;
+    std::lock_guard lock(ioShared.mutex);
+    ioShared.handedOver = true;
+    ioShared.wake.notify_all();
+  };
   uint32_t want = inInitialCount;
   {
     std::lock_guard lock(ioShared.mutex);
@@ -205,6 +290,8 @@ void exchangeRegions(sph::gl::SceneRenderer& ioRenderer, Shared& ioShared, uint3
       ioDrawn.xyz.swap(ioShared.filledXyz);
       std::swap(ioDrawn.air, ioShared.filledAir);
       ioDrawn.fresh = true;
+      ioDrawn.final = ioShared.filledFinal;
+      took = true;
       ioShared.filled = {};
     }
     offer = ioShared.offered.index < 0;
@@ -215,7 +302,7 @@ void exchangeRegions(sph::gl::SceneRenderer& ioRenderer, Shared& ioShared, uint3
       ioShared.returned = {};
     }
   }
-  if (!offer) return;
+  if (!offer) return handOver();
   // A scene that emits outgrows the ring; the grown ring replaces the old one (and what was on screen).
   const std::size_t generation = ioRenderer.spheres().ringGeneration();
   sph::gl::MappedRing::Region r = ioRenderer.spheres().acquire(want);
@@ -232,6 +319,7 @@ void exchangeRegions(sph::gl::SceneRenderer& ioRenderer, Shared& ioShared, uint3
     ioShared.offered = r;
     ioShared.wake.notify_all();
   }
+  handOver();
 }
 
 std::string readout(const Shared& inShared, const sph::gl::ViewOptions& inView, double inFps, uint32_t inCount) {
@@ -249,6 +337,11 @@ std::string readout(const Shared& inShared, const sph::gl::ViewOptions& inView, 
   return text;
 }
 
+int fail(const std::string& inMsg) {
+  std::fprintf(stderr, "teapour_view: %s\n", inMsg.c_str());
+  return sph::cli::kBadInput;
+}
+
 bool saveScreenshot(const std::string& inPath, const sph::gl::Context& inCtx) {
   auto ok = sph::gl::writePng(inPath, sph::gl::readFramebuffer(0, inCtx.width(), inCtx.height()));
   std::printf("%s\n", ok ? inPath.c_str() : ok.message().c_str());
@@ -257,10 +350,12 @@ bool saveScreenshot(const std::string& inPath, const sph::gl::Context& inCtx) {
 
 /// The GL thread's loop until the window closes; the simulation runs on its own thread meanwhile.
 void drawLoop(sph::gl::Context& ioCtx, sph::gl::SceneRenderer& ioRenderer, Input& ioInput, const ViewerOptions& inO,
-              float inRadius, uint32_t inInitialCount) {
+              float inRadius, uint32_t inInitialCount, sph::gl::FrameCapture* ioRecord) {
   Shared& shared = *ioInput.shared;
   GLFWwindow* win = ioCtx.window();
   Drawn drawn;
+  int recorded = 0;
+  const int recordWidth = ioCtx.width(), recordHeight = ioCtx.height();
   int frames = 0, shots = 0;
   double fps = 0;
   auto fpsStart = Clock::now();
@@ -280,9 +375,17 @@ void drawLoop(sph::gl::Context& ioCtx, sph::gl::SceneRenderer& ioRenderer, Input
         const float* x = drawn.xyz.data();
         ioRenderer.prepareEllipsoids(x, x + drawn.count, x + 2 * std::size_t(drawn.count), drawn.count, inRadius, *ioInput.view);
       }
+      const bool fresh = drawn.fresh;
       drawn.fresh = false;
       ioRenderer.setAir(drawn.air.cells() > 0 ? &drawn.air : nullptr);
       ioRenderer.renderRegion(ioCtx, *ioInput.camera, drawn.region, drawn.count, drawn.range, inRadius, *ioInput.view, text);
+      // Recording: one video frame per simulated frame, as shown (before the panel is drawn over it).
+      if (ioRecord && fresh) {
+        if (auto ok = ioRecord->write(sph::gl::readFramebuffer(0, recordWidth, recordHeight), recorded++); !ok) {
+          std::fprintf(stderr, "teapour_view: --record: %s", ok.message().c_str());
+          ioRecord = nullptr;
+        }
+      }
     }
     if (ioInput.screenshot) {
       ioInput.screenshot = false;
@@ -291,7 +394,9 @@ void drawLoop(sph::gl::Context& ioCtx, sph::gl::SceneRenderer& ioRenderer, Input
       std::snprintf(name, sizeof name, "out/screenshots/view_%03d.png", shots++);
       saveScreenshot(name, ioCtx);
     }
-    if (inO.quitAfter > 0 && std::chrono::duration<double>(Clock::now() - runStart).count() > inO.quitAfter) {
+    // --quit-at: the state it stopped at is on screen.
+    const bool stopped = drawn.final && drawn.region.index >= 0;
+    if (stopped || (inO.quitAfter > 0 && std::chrono::duration<double>(Clock::now() - runStart).count() > inO.quitAfter)) {
       if (!inO.screenshot.empty()) saveScreenshot(inO.screenshot, ioCtx);
       glfwSetWindowShouldClose(win, GLFW_TRUE);
     }
@@ -337,15 +442,56 @@ int main(int argc, char** argv) {
   view.quality = sph::gl::qualityPreset(o.quality == 0 ? "realtime" : "offline").value();
   Input input{&camera, &shared, &view};
   installInput(ctx.value()->window(), input);
-  std::thread sim(simulate, scene.value(), o.common.threads, std::ref(shared));
-  drawLoop(*ctx.value(), *renderer.value(), input, o, 0.5f * scene.value().fluid.spacing, count);
+  shared.hand = handCollider(scene.value());
+  for (const sph::EmitterDesc& e : scene.value().emitters)
+    if (e.collider == shared.hand) shared.pouring = e.startAngle;
+  shared.stopAt = o.quitAt;
+  shared.lockstep = !o.record.empty();
+  std::optional<sph::InputLog> script;
+  if (!o.script.empty()) {
+    auto read = sph::readInputLog(o.script);
+    if (!read) {
+      std::fputs(read.message().c_str(), stderr);
+      return sph::cli::kBadInput;
+    }
+    script = std::move(read.value());
+  }
+  sph::gl::FrameCapture record;
+  const std::string logPath = o.record.empty() ? "" : o.record.substr(0, o.record.rfind('.')) + ".inputs";
+  if (!o.record.empty()) {
+    if (!sph::gl::haveFfmpeg()) return fail("--record needs ffmpeg on the PATH (apt-get install ffmpeg)");
+    std::error_code ec;
+    const std::filesystem::path parent = std::filesystem::path(o.record).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    if (ec) return fail("--record: cannot create " + parent.string() + " (" + ec.message() + ")");
+    if (auto ok = record.open("", ctx.value()->width(), ctx.value()->height(), scene.value().frameRate, o.record); !ok)
+      return fail(ok.message());
+  }
+  std::thread sim(simulate, scene.value(), o.common.threads, script ? &*script : nullptr, std::ref(shared));
+  drawLoop(*ctx.value(), *renderer.value(), input, o, 0.5f * scene.value().fluid.spacing, count,
+           o.record.empty() ? nullptr : &record);
   {
     std::lock_guard lock(shared.mutex);
     shared.quit = true;
     shared.wake.notify_all();
   }
   sim.join();
+  int status = 0;
+  if (!o.record.empty()) {
+    const std::string closed = record.close();
+    sph::InputLog log = shared.log;
+    log.end = shared.simTime;
+    if (auto ok = sph::writeInputLog(logPath, log); !ok) {
+      std::fputs(ok.message().c_str(), stderr);
+      status = sph::cli::kOutputFailure;
+    }
+    std::printf("recorded %s%s and %s (replay: teapour_render %s --replay %s)\n", o.record.c_str(),
+                closed.empty() ? "" : (" (" + closed + ")").c_str(), logPath.c_str(), o.common.scene.c_str(), logPath.c_str());
+  }
+  if (shared.stopped)
+    std::printf("stopped at t = %.4f s: %u particles, final state hash %016llx\n", shared.simTime, shared.particles,
+                static_cast<unsigned long long>(shared.hash));
   const int errors = ctx.value()->errorCount();
   if (errors > 0) std::fprintf(stderr, "teapour_view: %d GL errors\n", errors);
-  return errors == 0 ? 0 : 1;
+  return errors == 0 ? status : 1;
 }

@@ -48,7 +48,7 @@ FrameCapture::~FrameCapture() { close(); }
 Result<bool> FrameCapture::open(const std::string& inDir, int inWidth, int inHeight, float inFps,
                                 const std::string& inMp4) {
   std::error_code ec;
-  std::filesystem::create_directories(inDir, ec);
+  if (!inDir.empty()) std::filesystem::create_directories(inDir, ec);
   if (ec) return Errors{inDir + ": cannot create the output folder (" + ec.message() + ")"};
   m_dir = inDir;
   m_width = inWidth;
@@ -64,10 +64,11 @@ Result<bool> FrameCapture::open(const std::string& inDir, int inWidth, int inHei
 }
 
 Result<bool> FrameCapture::write(const Image& inImage, int inFrame) {
-  char name[32];
-  std::snprintf(name, sizeof name, "/frame_%05d.png", inFrame);
-  auto ok = writePng(m_dir + name, inImage);
-  if (!ok) return ok;
+  if (!m_dir.empty()) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%05d.png", inFrame);
+    if (auto ok = writePng(m_dir + name, inImage); !ok) return ok;
+  }
   if (m_ffmpeg != nullptr && std::fwrite(inImage.rgba.data(), 1, inImage.rgba.size(), m_ffmpeg) != inImage.rgba.size())
     return Errors{"ffmpeg stopped accepting frames (see its message above)"};
   return true;

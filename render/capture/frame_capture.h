@@ -29,7 +29,7 @@ bool haveFfmpeg();
 class FrameCapture {
  public:
   ~FrameCapture();
-  /// inMp4 empty: PNG only. Fails if the folder cannot be created.
+  /// inMp4 empty: PNG only; inDir empty: the MP4 only. Fails if the folder cannot be created.
   Result<bool> open(const std::string& inDir, int inWidth, int inHeight, float inFps, const std::string& inMp4);
   Result<bool> write(const Image& inImage, int inFrame);
   /// Finishes the MP4 (waits for ffmpeg); returns its exit status message, empty when fine.

@@ -27,6 +27,10 @@ std::string formatInputLog(const InputLog& inLog) {
     }
     out += line;
   }
+  if (inLog.end >= 0.0) {
+    std::snprintf(line, sizeof line, "%.17g end\n", inLog.end);
+    out += line;
+  }
   return out;
 }
 
@@ -56,6 +60,15 @@ Result<InputLog> parseInputLog(const std::string& inText, const std::string& inF
     }
     last = e.time;
     words >> kind;
+    if (log.end >= 0.0) {
+      errors.push_back(where + "nothing may follow \"end\"");
+      continue;
+    }
+    if (kind == "end") {
+      log.end = e.time;
+      if (words >> extra) errors.push_back(where + "unexpected \"" + extra + "\" after the event");
+      continue;
+    }
     if (kind == "tilt") {
       e.kind = InputEvent::Kind::Tilt;
       if (!(words >> e.collider >> e.degrees) || e.collider < 0 || !std::isfinite(e.degrees) || std::abs(e.degrees) > 3600.0f) {
@@ -67,7 +80,7 @@ Result<InputLog> parseInputLog(const std::string& inText, const std::string& inF
     } else if (kind == "empty") {
       e.kind = InputEvent::Kind::Empty;
     } else {
-      errors.push_back(where + "unknown event \"" + kind + "\"; valid: tilt, refill, empty");
+      errors.push_back(where + "unknown event \"" + kind + "\"; valid: tilt, refill, empty, end");
       continue;
     }
     if (words >> extra) {
@@ -86,6 +99,18 @@ Result<InputLog> readInputLog(const std::string& inPath) {
   std::ostringstream text;
   text << in.rdbuf();
   return parseInputLog(text.str(), inPath);
+}
+
+Result<bool> writeInputLog(const std::string& inPath, const InputLog& inLog) {
+  const std::string tmp = inPath + ".tmp", text = formatInputLog(inLog);
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (f == nullptr) return Errors{inPath + ": cannot write the input log (check the folder)"};
+  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !written || std::rename(tmp.c_str(), inPath.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    return Errors{inPath + ": could not write the input log whole (check free space)"};
+  }
+  return true;
 }
 
 Result<bool> applyInput(World& ioWorld, const InputEvent& inEvent) {

@@ -6,6 +6,7 @@
 //   <time s> tilt <collider> <degrees>      World::steer (over 0.1 s)
 //   <time s> refill                          World::refill
 //   <time s> empty                           World::removeAllParticles
+//   <time s> end                             the recording stopped here (optional, last)
 //
 // Times (written to round-trip exactly) do not decrease. An event acts at the first frame boundary at or after its time (the viewer logs
 // the boundary it acted at), before that frame is stepped.
@@ -30,6 +31,7 @@ struct InputEvent {
 
 struct InputLog {
   std::vector<InputEvent> events;
+  double end = -1.0;  ///< when the recording stopped [s]; -1: not given
 };
 
 /// The log's text.
@@ -38,6 +40,8 @@ std::string formatInputLog(const InputLog& inLog);
 Result<InputLog> parseInputLog(const std::string& inText, const std::string& inFileName);
 /// Reads and parses a file.
 Result<InputLog> readInputLog(const std::string& inPath);
+/// Writes a file whole (to a temporary, then renamed); errors name the path.
+Result<bool> writeInputLog(const std::string& inPath, const InputLog& inLog);
 /// Applies every event from ioNext on whose time has come (<= the world's time + 1e-9), advancing ioNext.
 /// Errors (a tilt of a collider without a motion) name the event.
 Result<bool> applyInputs(World& ioWorld, const InputLog& inLog, std::size_t& ioNext);
