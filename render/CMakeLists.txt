@@ -58,8 +58,12 @@ add_library(sph_render STATIC
 target_include_directories(sph_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/shaders)
 target_link_libraries(sph_render PUBLIC sph_solver sph_glad glfw OpenGL::EGL OpenGL::OpenGL)
 
-add_executable(teapour_view app/viewer_main.cpp)
-target_link_libraries(teapour_view PRIVATE sph_render)
+# The viewer's panel: Dear ImGui from Debian's libimgui-dev (a static library with its GLFW and OpenGL 3
+# back ends, found by pkg-config).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+add_executable(teapour_view app/viewer_main.cpp app/viewer_panel.cpp)
+target_link_libraries(teapour_view PRIVATE sph_render PkgConfig::IMGUI)
 add_executable(teapour_render app/headless_main.cpp)
 target_link_libraries(teapour_render PRIVATE sph_render)
 set_target_properties(teapour_view teapour_render PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

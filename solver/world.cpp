@@ -61,12 +61,13 @@ NonFiniteParticles World::nonFiniteParticles() const {
 }
 std::vector<uint8_t> World::saveState() const { return m_impl->saveState(); }
 
-Result<bool> World::steer(std::size_t inCollider, float inDegrees, float inSeconds) {
+Result<bool> World::steer(std::size_t inCollider, float inDegrees, float inDegreesPerSecond) {
   std::vector<ColliderDesc>& colliders = m_impl->m_scene.colliders;
   if (inCollider >= colliders.size() || !colliders[inCollider].motion.active())
     return Errors{"steer: collider " + std::to_string(inCollider) + " has no motion to steer (give it \"motion\" keys)"};
-  if (!std::isfinite(inDegrees) || std::abs(inDegrees) > 3600.0f || !(inSeconds > 0.0f) || !(inSeconds <= 100.0f))
-    return Errors{"steer: the angle must be finite within +-3600 degrees and the time in (0, 100] s"};
+  if (!std::isfinite(inDegrees) || std::abs(inDegrees) > 3600.0f || !(inDegreesPerSecond > 0.0f) ||
+      !(inDegreesPerSecond <= 1e5f))
+    return Errors{"steer: the angle must be finite within +-3600 degrees and the pace in (0, 1e5] degrees per second"};
   MotionDesc& m = colliders[inCollider].motion;
   const double now = m_impl->m_time;
   float deg = 0.0f, rate = 0.0f;
@@ -75,7 +76,8 @@ Result<bool> World::steer(std::size_t inCollider, float inDegrees, float inSecon
   std::erase_if(m.keys, [&](const std::pair<float, float>& inK) { return double(inK.first) >= now; });
   const float t0 = static_cast<float>(now);
   if (m.keys.empty() || m.keys.back().first < t0) m.keys.emplace_back(t0, deg);
-  const float t1 = std::nextafter(std::max(t0 + inSeconds, t0), 1e30f);
+  const float seconds = std::max(std::abs(inDegrees - deg) / inDegreesPerSecond, 0.05f);
+  const float t1 = std::nextafter(std::max(t0 + seconds, t0), 1e30f);
   m.keys.emplace_back(t1, inDegrees);
   return true;
 }

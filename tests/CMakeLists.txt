@@ -127,7 +127,8 @@ if(SPH_BUILD_RENDER)
   sph_expect_test(gl.render_spheres_frames gl 0 "GL errors: 0" FILE ${CMAKE_CURRENT_BINARY_DIR}/gl_sphere_frames/frame_00001.png
                   COMMAND $<TARGET_FILE:teapour_render> ${SCENES}/hydrostatic_tank.json --look spheres --duration 0.1 --fps 10
                           --width 160 --height 120 --no-mp4 --out ${CMAKE_CURRENT_BINARY_DIR}/gl_sphere_frames)
-  # The hand's pour live in the viewer (a scripted input log, recorded) and replayed headless: the same state.
+  # The hand's pour live in the viewer (a scripted input log, recorded, the panel drawn: a GL error fails the
+  # viewer's exit status) and replayed headless: the same state.
   add_test(NAME gl.replay_matches_live COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/replay_matches_live.sh
            $<TARGET_FILE:teapour_view> $<TARGET_FILE:teapour_render> ${SCENES}/pour.json ${DATA}/hand_pour.inputs
            ${CMAKE_CURRENT_BINARY_DIR}/replay_matches_live)

@@ -7,7 +7,7 @@ kPackages=(
   build-essential cmake pkg-config
   libtbb-dev libxsimd-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev
-  libglfw3-dev python3-glad libegl-dev libgl-dev libstb-dev libglm-dev
+  libglfw3-dev python3-glad libegl-dev libgl-dev libstb-dev libglm-dev libimgui-dev
   xvfb xauth libgl1-mesa-dri libegl-mesa0 libglx-mesa0 ffmpeg gnuplot-nox
   clang-14 libclang-rt-14-dev python3
 )

@@ -24,6 +24,8 @@
 #include "io/scene_loader.h"
 #include "particles/particle_store.h"
 #include "core/parallel.h"
+#include "app/viewer_panel.h"
+#include "emitters/emitter.h"
 #include "scene/scene_renderer.h"
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -63,7 +65,25 @@ struct Shared {
   bool handedOver = true;    // the GL thread has taken the last simulated frame
   uint64_t hash = 0;      // the state hash when it stopped
   uint32_t particles = 0;
+  float flowMl = 0, potMl = 0, cupMl = 0;  // the panel's tea: the spout's flow now, left in the pot, in the cup
+  double timeScale = 1.0; // the simulation keeps to at most this much simulated time per wall second
 };
+
+/// The box of the first still mesh (the cup), for the panel's "in the cup".
+void cupBounds(const sph::World& inWorld, sph::Vec3& outLo, sph::Vec3& outHi) {
+  outLo = {1, 1, 1}, outHi = {0, 0, 0};
+  for (std::size_t k = 0; k < inWorld.primitives().size(); ++k) {
+    const sph::Primitive& p = inWorld.primitives()[k];
+    if (p.kind != sph::Primitive::Kind::Mesh || inWorld.scene().colliders[k].motion.active()) continue;
+    outLo = {1e30f, 1e30f, 1e30f}, outHi = {-1e30f, -1e30f, -1e30f};
+    for (const sph::Vec3& q : p.surface->positions) {
+      const sph::Vec3 w = p.origin + p.toWorld(q);
+      outLo = {std::min(outLo.x, w.x), std::min(outLo.y, w.y), std::min(outLo.z, w.z)};
+      outHi = {std::max(outHi.x, w.x), std::max(outHi.y, w.y), std::max(outHi.z, w.z)};
+    }
+    return;
+  }
+}
 
 /// The collider a hand tilts: the first emitter's body when that has a motion.
 int handCollider(const sph::SceneDesc& inScene) {
@@ -81,6 +101,11 @@ void simulate(const sph::SceneDesc& inScene, int inThreads, const sph::InputLog*
   const sph::FrameTimes frames{1e30, inScene.frameRate};
   int frame = 0;
   std::size_t scripted = 0;
+  sph::Vec3 cupLo, cupHi;
+  cupBounds(*world, cupLo, cupHi);
+  // The time scale's anchor: from here, simulated time may run at most timeScale x the wall clock.
+  auto scaleWall = Clock::now();
+  double scaleSim = 0.0, scale = 1.0;
   while (true) {
     bool advance = false;
     {
@@ -116,10 +141,18 @@ void simulate(const sph::SceneDesc& inScene, int inThreads, const sph::InputLog*
     if (advance) {
       world->resetStageTimes();
       world->advanceTo(frames.time(++frame));
-    }
-    if (advance) {
-      std::lock_guard lock(ioShared.mutex);
-      ioShared.handedOver = false;
+      double wanted = 1.0;
+      {
+        std::lock_guard lock(ioShared.mutex);
+        ioShared.handedOver = false;
+        wanted = ioShared.timeScale;
+      }
+      if (wanted != scale) scale = wanted, scaleWall = Clock::now(), scaleSim = world->time();
+      if (scale < 1.0) {
+        const auto due = scaleWall + std::chrono::duration_cast<Clock::duration>(
+                                         std::chrono::duration<double>((world->time() - scaleSim) / scale));
+        std::this_thread::sleep_until(due);
+      }
     }
     std::lock_guard lock(ioShared.mutex);
     ioShared.poses = world->primitives();
@@ -148,6 +181,23 @@ void simulate(const sph::SceneDesc& inScene, int inThreads, const sph::InputLog*
     const sph::StageTimes& t = world->stageTimes();
     ioShared.stages = t;
     if (ioShared.hand >= 0) ioShared.angle = world->angle(std::size_t(ioShared.hand));
+    if (!world->emitters().empty()) {
+      const sph::Emitter& e = world->emitters()[0];
+      const sph::EmitterDesc& d = inScene.emitters[0];
+      ioShared.flowMl = e.emittedVolume() < d.volume ? 1e6f * e.flowAt(ioShared.angle) : 0.0f;
+      ioShared.potMl = float(1e6 * std::max(0.0, double(d.volume) - e.emittedVolume()));
+    }
+    {
+      const sph::ParticleStore& p = world->particles();
+      uint32_t in = 0;
+      for (uint32_t i = 0; i < p.size(); ++i) {
+        const float x = p.floats(sph::ParticleStore::kPosX)[i], y = p.floats(sph::ParticleStore::kPosY)[i],
+                    z = p.floats(sph::ParticleStore::kPosZ)[i];
+        in += x > cupLo.x && x < cupHi.x && y > cupLo.y && y < cupHi.y && z > cupLo.z && z < cupHi.z ? 1 : 0;
+      }
+      const double s = inScene.fluid.spacing;
+      ioShared.cupMl = float(1e6 * in * s * s * s);
+    }
     ioShared.simTime = world->time();
     if (t.steps > 0) ioShared.stepMs = t.total / double(t.steps);
     const double wall = std::chrono::duration<double>(Clock::now() - wallStart).count();
@@ -169,6 +219,7 @@ struct ViewerOptions {
   bool debug = false;
   double quitAfter = -1;  // wall seconds; for scripted runs and tests
   double quitAt = -1;     // simulated seconds
+  bool noPanel = false;
   std::string screenshot, record, script;
 };
 
@@ -185,6 +236,7 @@ void addOptions(CLI::App& ioApp, ViewerOptions& ioO) {
   ioApp.add_option("--record", ioO.record,
                    "write what is shown to this MP4 (one video frame per simulated frame) and the hand's input log "
                    "beside it (.inputs), for teapour_render --replay");
+  ioApp.add_flag("--no-panel", ioO.noPanel, "leave out the control panel (the readout line stays)");
   ioApp.add_option("--script", ioO.script, "play an input log's events as if by hand (tests, demos)")
       ->check(CLI::ExistingFile);
   ioApp.footer("mouse: left drag orbit, right drag or shift+left pan, wheel zoom\n"
@@ -194,6 +246,7 @@ void addOptions(CLI::App& ioApp, ViewerOptions& ioO) {
 
 void onKey(GLFWwindow* inWin, int inKey, int, int inAction, int) {
   if (inAction != GLFW_PRESS && inAction != GLFW_REPEAT) return;
+  if (sph::gl::ViewerPanel::wantsKeyboard()) return;
   Input& in = *static_cast<Input*>(glfwGetWindowUserPointer(inWin));
   std::lock_guard lock(in.shared->mutex);
   Shared& sh = *in.shared;
@@ -240,6 +293,7 @@ void onKey(GLFWwindow* inWin, int inKey, int, int inAction, int) {
 void installInput(GLFWwindow* ioWin, Input& ioInput) {
   glfwSetWindowUserPointer(ioWin, &ioInput);
   glfwSetScrollCallback(ioWin, [](GLFWwindow* w, double, double dy) {
+    if (sph::gl::ViewerPanel::wantsMouse()) return;
     static_cast<Input*>(glfwGetWindowUserPointer(w))->camera->zoom(float(dy));
   });
   glfwSetKeyCallback(ioWin, onKey);
@@ -247,6 +301,7 @@ void installInput(GLFWwindow* ioWin, Input& ioInput) {
     Input& in = *static_cast<Input*>(glfwGetWindowUserPointer(w));
     const float dx = float(x - in.lastX), dy = float(y - in.lastY);
     in.lastX = x, in.lastY = y;
+    if (sph::gl::ViewerPanel::wantsMouse()) return;
     const bool shift = glfwGetKey(w, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS;
     if (glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS ||
         (shift && glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS)) {
@@ -348,14 +403,57 @@ bool saveScreenshot(const std::string& inPath, const sph::gl::Context& inCtx) {
   return bool(ok);
 }
 
+/// A recording in progress (--record or the panel's button): the MP4 and, at its end, the input log beside it.
+struct Recorder {
+  sph::gl::FrameCapture capture;
+  std::string path;
+  bool on = false;
+  int frames = 0;
+  int width = 0, height = 0;
+
+  /// The input log's path: the MP4's with .inputs.
+  std::string logPath() const { return path.substr(0, path.rfind('.')) + ".inputs"; }
+  sph::Result<bool> start(const std::string& inPath, int inWidth, int inHeight, float inFps, Shared& ioShared) {
+    if (!sph::gl::haveFfmpeg()) return sph::Errors{"recording needs ffmpeg on the PATH (apt-get install ffmpeg)"};
+    std::error_code ec;
+    const std::filesystem::path parent = std::filesystem::path(inPath).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+    if (ec) return sph::Errors{inPath + ": cannot create " + parent.string() + " (" + ec.message() + ")"};
+    if (auto ok = capture.open("", inWidth, inHeight, inFps, inPath); !ok) return ok;
+    path = inPath, on = true, frames = 0, width = inWidth, height = inHeight;
+    std::lock_guard lock(ioShared.mutex);
+    ioShared.lockstep = true;
+    return true;
+  }
+  /// Ends the MP4 and writes the log of every event since the run began (a replay starts at t = 0).
+  int stop(Shared& ioShared, const std::string& inScene) {
+    if (!on) return 0;
+    on = false;
+    const std::string closed = capture.close();
+    sph::InputLog log;
+    {
+      std::lock_guard lock(ioShared.mutex);
+      ioShared.lockstep = false;
+      log = ioShared.log;
+      log.end = ioShared.simTime;
+    }
+    if (auto ok = sph::writeInputLog(logPath(), log); !ok) {
+      std::fputs(ok.message().c_str(), stderr);
+      return sph::cli::kOutputFailure;
+    }
+    std::printf("recorded %s (%d frames)%s and %s (replay: teapour_render %s --replay %s)\n", path.c_str(), frames,
+                closed.empty() ? "" : (" (" + closed + ")").c_str(), logPath().c_str(), inScene.c_str(), logPath().c_str());
+    return 0;
+  }
+};
+
 /// The GL thread's loop until the window closes; the simulation runs on its own thread meanwhile.
 void drawLoop(sph::gl::Context& ioCtx, sph::gl::SceneRenderer& ioRenderer, Input& ioInput, const ViewerOptions& inO,
-              float inRadius, uint32_t inInitialCount, sph::gl::FrameCapture* ioRecord) {
+              float inRadius, uint32_t inInitialCount, Recorder& ioRecord, sph::gl::ViewerPanel* ioPanel, bool inSteam) {
   Shared& shared = *ioInput.shared;
   GLFWwindow* win = ioCtx.window();
   Drawn drawn;
-  int recorded = 0;
-  const int recordWidth = ioCtx.width(), recordHeight = ioCtx.height();
+  int recordings = 0;
   int frames = 0, shots = 0;
   double fps = 0;
   auto fpsStart = Clock::now();
@@ -380,12 +478,50 @@ void drawLoop(sph::gl::Context& ioCtx, sph::gl::SceneRenderer& ioRenderer, Input
       ioRenderer.setAir(drawn.air.cells() > 0 ? &drawn.air : nullptr);
       ioRenderer.renderRegion(ioCtx, *ioInput.camera, drawn.region, drawn.count, drawn.range, inRadius, *ioInput.view, text);
       // Recording: one video frame per simulated frame, as shown (before the panel is drawn over it).
-      if (ioRecord && fresh) {
-        if (auto ok = ioRecord->write(sph::gl::readFramebuffer(0, recordWidth, recordHeight), recorded++); !ok) {
-          std::fprintf(stderr, "teapour_view: --record: %s", ok.message().c_str());
-          ioRecord = nullptr;
+      if (ioRecord.on && fresh) {
+        if (auto ok = ioRecord.capture.write(sph::gl::readFramebuffer(0, ioRecord.width, ioRecord.height), ioRecord.frames++); !ok) {
+          std::fprintf(stderr, "teapour_view: recording: %s", ok.message().c_str());
+          ioRecord.stop(shared, inO.common.scene);
         }
       }
+    }
+    if (ioPanel) {
+      sph::gl::PanelModel m;
+      {
+        std::lock_guard lock(shared.mutex);
+        m.fps = fps, m.simPerWall = shared.simPerWall, m.simTime = shared.simTime, m.timeScale = shared.timeScale;
+        m.particles = drawn.count, m.stages = shared.stages, m.hand = shared.hand >= 0, m.angle = shared.angle;
+        m.pouring = shared.pouring, m.flowMl = shared.flowMl, m.potMl = shared.potMl, m.cupMl = shared.cupMl;
+        m.paused = shared.paused;
+      }
+      m.recording = ioRecord.on, m.recordPath = ioRecord.on ? ioRecord.path : "", m.steam = inSteam;
+      const sph::gl::PanelActions a = ioPanel->draw(m, *ioInput.view);
+      if (a.tea >= 0 && ioRenderer.realistic()) {
+        const sph::TeaDesc t = sph::teaPreset(a.tea == 0 ? "black" : a.tea == 1 ? "green" : "milk").value();
+        sph::gl::FluidLook& look = ioRenderer.realistic()->look();
+        look.absorption = {t.absorption.x, t.absorption.y, t.absorption.z};
+        look.scattering = t.scattering;
+        look.scatterColour = {t.scatterColour.x, t.scatterColour.y, t.scatterColour.z};
+      }
+      if (a.record) {
+        if (ioRecord.on) {
+          ioRecord.stop(shared, inO.common.scene);
+        } else {
+          char name[64];
+          std::snprintf(name, sizeof name, "out/recordings/pour_%03d.mp4", recordings++);
+          if (auto ok = ioRecord.start(name, ioCtx.width(), ioCtx.height(), 30.0f, shared); !ok)
+            std::fprintf(stderr, "teapour_view: %s", ok.message().c_str());
+        }
+      }
+      std::lock_guard lock(shared.mutex);
+      if (a.tilt && shared.hand >= 0) shared.pending.push_back({sph::InputEvent::Kind::Tilt, 0.0, shared.hand, a.tiltTo});
+      if (a.refill) shared.pending.push_back({sph::InputEvent::Kind::Refill});
+      if (a.empty) shared.pending.push_back({sph::InputEvent::Kind::Empty});
+      if (a.pause) shared.paused = !shared.paused;
+      if (a.step) shared.paused = true, shared.stepOnce = true;
+      if (a.reset) shared.reset = true;
+      shared.timeScale = a.timeScale;
+      shared.wake.notify_all();
     }
     if (ioInput.screenshot) {
       ioInput.screenshot = false;
@@ -456,38 +592,25 @@ int main(int argc, char** argv) {
     }
     script = std::move(read.value());
   }
-  sph::gl::FrameCapture record;
-  const std::string logPath = o.record.empty() ? "" : o.record.substr(0, o.record.rfind('.')) + ".inputs";
-  if (!o.record.empty()) {
-    if (!sph::gl::haveFfmpeg()) return fail("--record needs ffmpeg on the PATH (apt-get install ffmpeg)");
-    std::error_code ec;
-    const std::filesystem::path parent = std::filesystem::path(o.record).parent_path();
-    if (!parent.empty()) std::filesystem::create_directories(parent, ec);
-    if (ec) return fail("--record: cannot create " + parent.string() + " (" + ec.message() + ")");
-    if (auto ok = record.open("", ctx.value()->width(), ctx.value()->height(), scene.value().frameRate, o.record); !ok)
-      return fail(ok.message());
-  }
+  Recorder record;
+  if (!o.record.empty())
+    if (auto ok = record.start(o.record, ctx.value()->width(), ctx.value()->height(), scene.value().frameRate, shared); !ok)
+      return fail(ok.message().substr(0, ok.message().size() - 1));
+  const bool steam = std::any_of(scene.value().effects.begin(), scene.value().effects.end(),
+                                 [](const sph::EffectDesc& inE) { return inE.type == "steam"; });
+  std::optional<sph::gl::ViewerPanel> panel;
+  if (!o.noPanel) panel.emplace(ctx.value()->window());
   std::thread sim(simulate, scene.value(), o.common.threads, script ? &*script : nullptr, std::ref(shared));
-  drawLoop(*ctx.value(), *renderer.value(), input, o, 0.5f * scene.value().fluid.spacing, count,
-           o.record.empty() ? nullptr : &record);
+  drawLoop(*ctx.value(), *renderer.value(), input, o, 0.5f * scene.value().fluid.spacing, count, record,
+           panel ? &*panel : nullptr, steam);
   {
     std::lock_guard lock(shared.mutex);
     shared.quit = true;
+    shared.lockstep = false;
     shared.wake.notify_all();
   }
   sim.join();
-  int status = 0;
-  if (!o.record.empty()) {
-    const std::string closed = record.close();
-    sph::InputLog log = shared.log;
-    log.end = shared.simTime;
-    if (auto ok = sph::writeInputLog(logPath, log); !ok) {
-      std::fputs(ok.message().c_str(), stderr);
-      status = sph::cli::kOutputFailure;
-    }
-    std::printf("recorded %s%s and %s (replay: teapour_render %s --replay %s)\n", o.record.c_str(),
-                closed.empty() ? "" : (" (" + closed + ")").c_str(), logPath.c_str(), o.common.scene.c_str(), logPath.c_str());
-  }
+  const int status = record.stop(shared, o.common.scene);
   if (shared.stopped)
     std::printf("stopped at t = %.4f s: %u particles, final state hash %016llx\n", shared.simTime, shared.particles,
                 static_cast<unsigned long long>(shared.hash));

@@ -3,7 +3,7 @@
 // file, one event per line after a header:
 //
 //   teapour input log 1
-//   <time s> tilt <collider> <degrees>      World::steer (over 0.1 s)
+//   <time s> tilt <collider> <degrees>      World::steer (at a hand's 60 degrees per second)
 //   <time s> refill                          World::refill
 //   <time s> empty                           World::removeAllParticles
 //   <time s> end                             the recording stopped here (optional, last)

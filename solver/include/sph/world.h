@@ -103,9 +103,10 @@ class World {
 
   // A hand on the scene (the viewer's controls; io/input_log.h records and replays them). Each acts at
   // time(), between steps, so the same calls at the same times give the same run.
-  /// Collider k, which must have a motion, turns from its angle now to inDegrees over inSeconds and holds
-  /// there: its keyframes from now on are replaced (its emitters follow the angle as before).
-  Result<bool> steer(std::size_t inCollider, float inDegrees, float inSeconds = 0.1f);
+  /// Collider k, which must have a motion, turns from its angle now to inDegrees at inDegreesPerSecond (a
+  /// hand's pace; at least 0.05 s) and holds there: its keyframes from now on are replaced (its emitters
+  /// follow the angle as before).
+  Result<bool> steer(std::size_t inCollider, float inDegrees, float inDegreesPerSecond = 60.0f);
   /// The motion angle of collider k now [deg] (0 without a motion).
   float angle(std::size_t inCollider) const;
   /// Every emitter may emit its whole volume again (the pot refilled).
