@@ -88,7 +88,8 @@ void World::Impl::computeDensityPass() {
 
 float World::Impl::fusedViscosity() const {
   float nu = 0.0f;
-  for (const auto& e : m_effects) nu += e->needs().viscosityNu;
+  for (std::size_t k = 0; k < m_effects.size(); ++k)
+    if (m_effectOn[k]) nu += m_effects[k]->needs().viscosityNu;
   return nu;
 }
 
@@ -105,15 +106,18 @@ void World::Impl::computeForcesPass() {
 void World::Impl::applyForceEffects(const NeighbourSource& inNeighbours, bool inSkipFused) {
   const FluidView v = view();
   const EffectContext ctx{m_pool, v, m_scene.fluid.kernel, m_h, 0.0f, inNeighbours, m_time, m_prims, m_wallTable};
-  for (const auto& e : m_effects)
-    if (e->stage() == EffectStage::Forces && !(inSkipFused && e->needs().viscosityNu > 0.0f)) e->apply(ctx);
+  for (std::size_t k = 0; k < m_effects.size(); ++k) {
+    const Effect& e = *m_effects[k];
+    if (m_effectOn[k] && e.stage() == EffectStage::Forces && !(inSkipFused && e.needs().viscosityNu > 0.0f))
+      m_effects[k]->apply(ctx);
+  }
 }
 
 void World::Impl::applyVelocityEffects(float inDt) {
   const FluidView v = view();
   const EffectContext ctx{m_pool, v, m_scene.fluid.kernel, m_h, inDt, NeighbourSource{m_grid}, m_time, m_prims, m_wallTable};
-  for (const auto& e : m_effects)
-    if (e->stage() == EffectStage::Velocity) e->apply(ctx);
+  for (std::size_t k = 0; k < m_effects.size(); ++k)
+    if (m_effectOn[k] && m_effects[k]->stage() == EffectStage::Velocity) m_effects[k]->apply(ctx);
 }
 
 void World::Impl::collidePass(float inDt, StepStatus& ioStatus) {
@@ -152,7 +156,8 @@ float World::Impl::chooseTimeStep(float inMaxDt, StepStatus& ioStatus) {
   }
   // The force criterion (Monaghan 1992), then every effect's own limit.
   if (motion.maxA2 > 0.0f) stable = std::min(stable, 0.25f * std::sqrt(m_h / std::sqrt(motion.maxA2)));
-  for (const auto& e : m_effects) stable = std::min(stable, e->maxTimeStep(m_h));
+  for (std::size_t k = 0; k < m_effects.size(); ++k)
+    if (m_effectOn[k]) stable = std::min(stable, m_effects[k]->maxTimeStep(m_h));
   return s.type == SolverType::Dfsph ? dfsphTimeStep(inMaxDt, stable, ioStatus) : wcsphTimeStep(inMaxDt, stable, ioStatus);
 }
 

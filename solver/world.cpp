@@ -90,6 +90,25 @@ float World::angle(std::size_t inCollider) const {
   return deg;
 }
 
+Result<bool> World::setEffectOn(std::size_t inEffect, bool inOn) {
+  if (inEffect >= m_impl->m_effects.size())
+    return Errors{"effect " + std::to_string(inEffect) + ": the scene lists " + std::to_string(m_impl->m_effects.size())};
+  m_impl->m_effectOn[inEffect] = inOn ? 1 : 0;
+  return true;
+}
+
+bool World::effectOn(std::size_t inEffect) const {
+  return inEffect < m_impl->m_effectOn.size() && m_impl->m_effectOn[inEffect] != 0;
+}
+
+Result<bool> World::setDensityTolerance(float inTolerance) {
+  if (!m_impl->m_dfsph) return Errors{"density tolerance: the scene's solver is not DFSPH"};
+  if (!(inTolerance >= 1e-6f && inTolerance <= 0.1f)) return Errors{"density tolerance: expected a number in [1e-6, 0.1]"};
+  m_impl->m_scene.solver.densityTolerance = inTolerance;
+  m_impl->m_dfsph->setDensityTolerance(inTolerance);
+  return true;
+}
+
 void World::refill() {
   for (Emitter& e : m_impl->m_emitters) {
     Emitter::Progress p = e.progress();
@@ -161,6 +180,7 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
     else errors.insert(errors.end(), effect.errors().begin(), effect.errors().end());
   }
   if (!errors.empty()) return errors;
+  w.m_effectOn.assign(w.m_effects.size(), 1);
   // Moving bodies at their t = 0 pose, for blocks clear of walls. The mass puts the lattice at rest
   // density under the scene's kernel (see latticeSum).
   w.poseBodies(0.0);

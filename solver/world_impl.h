@@ -47,6 +47,7 @@ class World::Impl {
   std::vector<Primitive> m_prims;
   WallKernelTable m_wallTable;
   std::vector<std::unique_ptr<Effect>> m_effects;
+  std::vector<uint8_t> m_effectOn;  ///< each effect switched on (World::setEffectOn); all are at creation
   std::unique_ptr<DfsphSolver> m_dfsph;  ///< only for DFSPH scenes
   std::vector<Emitter> m_emitters;
   uint32_t m_nextId = 0;

@@ -5,9 +5,11 @@
 
 #include <cmath>
 
+#include "effects/effect.h"
 #include "io/input_log.h"
 #include "io/scene_loader.h"
 #include "particles/particle_store.h"
+#include "sph/air_field.h"
 #include "sph/world.h"
 
 namespace sph {
@@ -109,21 +111,42 @@ TEST(InputLog, ARecordedLogReplaysToTheSameState) {
     if (frame == 35) act(*live, {InputEvent::Kind::Tilt, 0.0, 2, 40.0f});
     if (frame == 45) act(*live, {InputEvent::Kind::Empty});
     if (frame == 50) act(*live, {InputEvent::Kind::Refill});
+    if (frame == 52) act(*live, {InputEvent::Kind::Effect, 0.0, 0, 0.0f});      // viscosity off
+    if (frame == 55) act(*live, {InputEvent::Kind::Tolerance, 0.0, 0, 0.001f});
     live->advanceTo(frame / 30.0);
   }
   // Replayed from the log's text.
   auto parsed = parseInputLog(formatInputLog(log), "live.inputs");
   ASSERT_TRUE(parsed.ok()) << parsed.message();
-  ASSERT_EQ(parsed.value().events.size(), 4u);
+  ASSERT_EQ(parsed.value().events.size(), 6u);
   auto replay = std::move(World::create(scene, 2).value());
   std::size_t next = 0;
   for (int frame = 1; frame <= 60; ++frame) {
     ASSERT_TRUE(applyInputs(*replay, parsed.value(), next).ok());
     replay->advanceTo(frame / 30.0);
   }
-  EXPECT_EQ(next, 4u);
+  EXPECT_EQ(next, 6u);
+  EXPECT_FALSE(replay->effectOn(0));
   EXPECT_EQ(replay->particles().size(), live->particles().size());
   EXPECT_EQ(replay->stateHash(), live->stateHash());
+}
+
+TEST(HandPour, AnEffectSwitchedOffRunsNothingUntilSwitchedOn) {
+  auto s = loadScene(std::string(SPH_SCENES_DIR) + "/pour.json");
+  ASSERT_TRUE(s.ok());
+  auto w = std::move(World::create(s.value(), 2).value());
+  const std::size_t steam = 2;  // viscosity, heat, steam
+  ASSERT_STREQ(w->effects()[steam]->type(), "steam");
+  w->advanceTo(1.2);
+  const uint64_t airSteps = w->airField()->steps;
+  ASSERT_GT(airSteps, 30u);
+  ASSERT_TRUE(w->setEffectOn(steam, false).ok());
+  w->advanceTo(2.0);
+  EXPECT_EQ(w->airField()->steps, airSteps) << "steam switched off steps no air";
+  ASSERT_TRUE(w->setEffectOn(steam, true).ok());
+  w->advanceTo(2.5);
+  EXPECT_GT(w->airField()->steps, airSteps + 10) << "and steps it again once on";
+  EXPECT_FALSE(w->setEffectOn(7, false).ok());
 }
 
 TEST(InputLog, BadLogsAreRefusedWithTheLine) {
@@ -135,7 +158,7 @@ TEST(InputLog, BadLogsAreRefusedWithTheLine) {
   const std::string m = bad.message();
   EXPECT_NE(m.find("b.inputs: line 3: times must not decrease"), std::string::npos) << m;
   EXPECT_NE(m.find("b.inputs: line 4: expected a time in seconds"), std::string::npos) << m;
-  EXPECT_NE(m.find("b.inputs: line 5: unknown event \"pour\"; valid: tilt, refill, empty, end"), std::string::npos) << m;
+  EXPECT_NE(m.find("b.inputs: line 5: unknown event \"pour\"; valid: tilt, refill, empty, effect, tolerance, end"), std::string::npos) << m;
   EXPECT_NE(m.find("b.inputs: line 6: expected \"tilt <collider index> <degrees"), std::string::npos) << m;
   EXPECT_NE(m.find("b.inputs: line 7: unexpected \"now\""), std::string::npos) << m;
   EXPECT_FALSE(readInputLog("/nonexistent/x.inputs").ok());

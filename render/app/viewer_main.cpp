@@ -67,6 +67,8 @@ struct Shared {
   uint32_t particles = 0;
   float flowMl = 0, potMl = 0, cupMl = 0;  // the panel's tea: the spout's flow now, left in the pot, in the cup
   double timeScale = 1.0; // the simulation keeps to at most this much simulated time per wall second
+  std::vector<uint8_t> effectOn;  // each of the scene's effects switched on
+  float tolerance = -1.0f;        // DFSPH's density tolerance now (-1: WCSPH)
 };
 
 /// The box of the first still mesh (the cup), for the panel's "in the cup".
@@ -148,7 +150,7 @@ void simulate(const sph::SceneDesc& inScene, int inThreads, const sph::InputLog*
         wanted = ioShared.timeScale;
       }
       if (wanted != scale) scale = wanted, scaleWall = Clock::now(), scaleSim = world->time();
-      if (scale < 1.0) {
+      {  // real time at most: a demo that ran ahead of the wall clock would show the pour too fast
         const auto due = scaleWall + std::chrono::duration_cast<Clock::duration>(
                                          std::chrono::duration<double>((world->time() - scaleSim) / scale));
         std::this_thread::sleep_until(due);
@@ -180,6 +182,9 @@ void simulate(const sph::SceneDesc& inScene, int inThreads, const sph::InputLog*
     }
     const sph::StageTimes& t = world->stageTimes();
     ioShared.stages = t;
+    ioShared.effectOn.resize(world->effects().size());
+    for (std::size_t k = 0; k < world->effects().size(); ++k) ioShared.effectOn[k] = world->effectOn(k);
+    ioShared.tolerance = inScene.solver.type == sph::SolverType::Dfsph ? world->scene().solver.densityTolerance : -1.0f;
     if (ioShared.hand >= 0) ioShared.angle = world->angle(std::size_t(ioShared.hand));
     if (!world->emitters().empty()) {
       const sph::Emitter& e = world->emitters()[0];
@@ -449,7 +454,8 @@ struct Recorder {
 
 /// The GL thread's loop until the window closes; the simulation runs on its own thread meanwhile.
 void drawLoop(sph::gl::Context& ioCtx, sph::gl::SceneRenderer& ioRenderer, Input& ioInput, const ViewerOptions& inO,
-              float inRadius, uint32_t inInitialCount, Recorder& ioRecord, sph::gl::ViewerPanel* ioPanel, bool inSteam) {
+              float inRadius, uint32_t inInitialCount, Recorder& ioRecord, sph::gl::ViewerPanel* ioPanel, bool inSteam,
+              const std::vector<sph::EffectDesc>& inEffects) {
   Shared& shared = *ioInput.shared;
   GLFWwindow* win = ioCtx.window();
   Drawn drawn;
@@ -493,7 +499,11 @@ void drawLoop(sph::gl::Context& ioCtx, sph::gl::SceneRenderer& ioRenderer, Input
         m.particles = drawn.count, m.stages = shared.stages, m.hand = shared.hand >= 0, m.angle = shared.angle;
         m.pouring = shared.pouring, m.flowMl = shared.flowMl, m.potMl = shared.potMl, m.cupMl = shared.cupMl;
         m.paused = shared.paused;
+        m.effectOn = shared.effectOn;
+        m.tolerance = shared.tolerance;
       }
+      for (const sph::EffectDesc& e : inEffects) m.effects.push_back(e.type);
+      m.effectOn.resize(m.effects.size(), 1);
       m.recording = ioRecord.on, m.recordPath = ioRecord.on ? ioRecord.path : "", m.steam = inSteam;
       const sph::gl::PanelActions a = ioPanel->draw(m, *ioInput.view);
       if (a.tea >= 0 && ioRenderer.realistic()) {
@@ -517,6 +527,8 @@ void drawLoop(sph::gl::Context& ioCtx, sph::gl::SceneRenderer& ioRenderer, Input
       if (a.tilt && shared.hand >= 0) shared.pending.push_back({sph::InputEvent::Kind::Tilt, 0.0, shared.hand, a.tiltTo});
       if (a.refill) shared.pending.push_back({sph::InputEvent::Kind::Refill});
       if (a.empty) shared.pending.push_back({sph::InputEvent::Kind::Empty});
+      if (a.effect >= 0) shared.pending.push_back({sph::InputEvent::Kind::Effect, 0.0, a.effect, a.effectOn ? 1.0f : 0.0f});
+      if (a.tolerance > 0.0f) shared.pending.push_back({sph::InputEvent::Kind::Tolerance, 0.0, 0, a.tolerance});
       if (a.pause) shared.paused = !shared.paused;
       if (a.step) shared.paused = true, shared.stepOnce = true;
       if (a.reset) shared.reset = true;
@@ -602,7 +614,7 @@ int main(int argc, char** argv) {
   if (!o.noPanel) panel.emplace(ctx.value()->window());
   std::thread sim(simulate, scene.value(), o.common.threads, script ? &*script : nullptr, std::ref(shared));
   drawLoop(*ctx.value(), *renderer.value(), input, o, 0.5f * scene.value().fluid.spacing, count, record,
-           panel ? &*panel : nullptr, steam);
+           panel ? &*panel : nullptr, steam, scene.value().effects);
   {
     std::lock_guard lock(shared.mutex);
     shared.quit = true;

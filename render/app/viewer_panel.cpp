@@ -54,6 +54,17 @@ PanelActions ViewerPanel::draw(const PanelModel& inM, ViewOptions& ioView) {
   ImGui::SameLine();
   a.reset = ImGui::Button("Reset (R)");
   ImGui::SliderFloat("time scale", &a.timeScale, 0.1f, 1.0f, "%.2f");
+  // The scene's effects (an effect switched off runs nothing) and the density solve's tolerance.
+  for (std::size_t k = 0; k < inM.effects.size(); ++k) {
+    bool on = inM.effectOn[k] != 0;
+    if (k > 0) ImGui::SameLine();
+    if (ImGui::Checkbox(inM.effects[k].c_str(), &on)) a.effect = int(k), a.effectOn = on;
+  }
+  if (inM.tolerance > 0.0f) {
+    float eta = inM.tolerance * 100.0f;
+    if (ImGui::SliderFloat("density tol. [%]", &eta, 0.01f, 1.0f, "%.3f", ImGuiSliderFlags_Logarithmic))
+      a.tolerance = eta / 100.0f;
+  }
   a.record = ImGui::Button(inM.recording ? "Stop recording" : "Record");
   if (!inM.recordPath.empty()) {
     ImGui::SameLine();
@@ -92,9 +103,9 @@ PanelActions ViewerPanel::draw(const PanelModel& inM, ViewOptions& ioView) {
   ImGui::TextColored(behind ? ImVec4(1.0f, 0.55f, 0.3f, 1.0f) : ImVec4(0.6f, 1.0f, 0.6f, 1.0f), "%.2fx real time%s",
                      inM.simPerWall, behind ? ": behind the wall clock" : "");
   if (behind)
-    ImGui::TextWrapped("Faster: the realtime preset, caustics off, the spheres look%s, or fewer threads busy "
-                       "elsewhere; the simulation alone runs at BM_Pour's rate.",
-                       inM.steam ? ", a scene without steam" : "");
+    ImGui::TextWrapped("Faster: the realtime preset, caustics off, the spheres look%s, a looser density "
+                       "tolerance, or fewer programs busy beside it.",
+                       inM.steam ? ", steam (and heat) switched off" : "");
   const double steps = std::max<double>(1, double(inM.stages.steps));
   if (ImGui::CollapsingHeader("ms per step by stage")) {
     for (const StageTimes::Stage& s : StageTimes::kStages) ImGui::Text("%-18s %7.3f", s.name, inM.stages.*s.field / steps);

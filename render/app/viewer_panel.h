@@ -1,11 +1,12 @@
 // ViewerPanel: the viewer's control panel (Dear ImGui, with its GLFW and OpenGL 3 back ends from Debian's
-// libimgui-dev): the hand's tilt, refill and empty; pause, single frame, reset and time scale; the look,
-// its preset, the caustics and the tea; recording; and an honest readout (frames per second, ms per step
+// libimgui-dev): the hand's tilt, refill and empty; pause, single frame, reset and time scale; the scene's
+// effects, each switchable, and DFSPH's tolerance; the look, its preset, the caustics and the tea; recording; and an honest readout (frames per second, ms per step
 // by stage, the simulated-to-wall ratio with what buys speed back when it falls behind, particles, the
 // pot's and the cup's tea). It draws what a PanelModel holds and reports what the user asked for.
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "scene/scene_renderer.h"
 #include "sph/status.h"
@@ -24,6 +25,9 @@ struct PanelModel {
   float flowMl = 0, potMl = 0, cupMl = 0;  ///< the spout's flow now [ml/s], tea left in the pot, in the cup [ml]
   bool paused = false, recording = false, steam = false;
   std::string recordPath;
+  std::vector<std::string> effects;  ///< the scene's effects, in order
+  std::vector<uint8_t> effectOn;     ///< each switched on
+  float tolerance = -1;              ///< DFSPH's density tolerance (-1: WCSPH)
 };
 
 /// What the user asked for this frame.
@@ -32,7 +36,10 @@ struct PanelActions {
   float tiltTo = 0;
   bool refill = false, empty = false, pause = false, step = false, reset = false, record = false;
   float timeScale = 1;
-  int tea = -1;  ///< a tea preset chosen: 0 black, 1 green, 2 milk
+  int tea = -1;     ///< a tea preset chosen: 0 black, 1 green, 2 milk
+  int effect = -1;  ///< an effect switched (its index), to effectOn
+  bool effectOn = true;
+  float tolerance = -1;  ///< a new density tolerance (-1: unchanged)
 };
 
 class ViewerPanel {

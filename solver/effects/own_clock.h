@@ -3,6 +3,8 @@
 // by how much time to step; the first call only starts it.
 #pragma once
 
+#include <algorithm>
+
 namespace sph {
 
 class OwnClock {
@@ -17,6 +19,9 @@ class OwnClock {
     outElapsed = inTime - m_last;
     if (outElapsed < inInterval * (1.0 - 1e-6)) return false;
     m_last = inTime;
+    // An effect switched off for a while (World::setEffectOn) does not make up for that time in one step,
+    // which its explicit stability was not checked for: at most two intervals.
+    outElapsed = std::min(outElapsed, 2.0 * inInterval);
     return true;
   }
   /// The time of the last own step (-1: none yet), for checkpoints.

@@ -24,6 +24,10 @@ std::string formatInputLog(const InputLog& inLog) {
         break;
       case InputEvent::Kind::Refill: std::snprintf(line, sizeof line, "%.17g refill\n", e.time); break;
       case InputEvent::Kind::Empty: std::snprintf(line, sizeof line, "%.17g empty\n", e.time); break;
+      case InputEvent::Kind::Effect:
+        std::snprintf(line, sizeof line, "%.17g effect %d %s\n", e.time, e.collider, e.degrees != 0.0f ? "on" : "off");
+        break;
+      case InputEvent::Kind::Tolerance: std::snprintf(line, sizeof line, "%.17g tolerance %.9g\n", e.time, double(e.degrees)); break;
     }
     out += line;
   }
@@ -79,8 +83,22 @@ Result<InputLog> parseInputLog(const std::string& inText, const std::string& inF
       e.kind = InputEvent::Kind::Refill;
     } else if (kind == "empty") {
       e.kind = InputEvent::Kind::Empty;
+    } else if (kind == "effect") {
+      e.kind = InputEvent::Kind::Effect;
+      std::string state;
+      if (!(words >> e.collider >> state) || e.collider < 0 || (state != "on" && state != "off")) {
+        errors.push_back(where + "expected \"effect <index in /effects> on|off\"");
+        continue;
+      }
+      e.degrees = state == "on" ? 1.0f : 0.0f;
+    } else if (kind == "tolerance") {
+      e.kind = InputEvent::Kind::Tolerance;
+      if (!(words >> e.degrees) || !(e.degrees >= 1e-6f && e.degrees <= 0.1f)) {
+        errors.push_back(where + "expected \"tolerance <eta in [1e-6, 0.1]>\"");
+        continue;
+      }
     } else {
-      errors.push_back(where + "unknown event \"" + kind + "\"; valid: tilt, refill, empty, end");
+      errors.push_back(where + "unknown event \"" + kind + "\"; valid: tilt, refill, empty, effect, tolerance, end");
       continue;
     }
     if (words >> extra) {
@@ -118,6 +136,8 @@ Result<bool> applyInput(World& ioWorld, const InputEvent& inEvent) {
     case InputEvent::Kind::Tilt: return ioWorld.steer(static_cast<std::size_t>(inEvent.collider), inEvent.degrees);
     case InputEvent::Kind::Refill: ioWorld.refill(); return true;
     case InputEvent::Kind::Empty: ioWorld.removeAllParticles(); return true;
+    case InputEvent::Kind::Effect: return ioWorld.setEffectOn(static_cast<std::size_t>(inEvent.collider), inEvent.degrees != 0.0f);
+    case InputEvent::Kind::Tolerance: return ioWorld.setDensityTolerance(inEvent.degrees);
   }
   return true;
 }

@@ -6,6 +6,8 @@
 //   <time s> tilt <collider> <degrees>      World::steer (at a hand's 60 degrees per second)
 //   <time s> refill                          World::refill
 //   <time s> empty                           World::removeAllParticles
+//   <time s> effect <index> on|off           World::setEffectOn
+//   <time s> tolerance <eta>                 World::setDensityTolerance
 //   <time s> end                             the recording stopped here (optional, last)
 //
 // Times (written to round-trip exactly) do not decrease. An event acts at the first frame boundary at or after its time (the viewer logs
@@ -23,10 +25,10 @@ namespace sph {
 class World;
 
 struct InputEvent {
-  enum class Kind { Tilt, Refill, Empty } kind = Kind::Tilt;
+  enum class Kind { Tilt, Refill, Empty, Effect, Tolerance } kind = Kind::Tilt;
   double time = 0.0;     ///< simulated time it acts at [s]
-  int collider = 0;      ///< tilt: the collider steered
-  float degrees = 0.0f;  ///< tilt: the angle it turns to
+  int collider = 0;      ///< tilt: the collider steered; effect: the effect's index
+  float degrees = 0.0f;  ///< tilt: the angle it turns to; effect: 1 on, 0 off; tolerance: eta
 };
 
 struct InputLog {

@@ -63,6 +63,8 @@ class DfsphSolver {
  public:
   /// Registers the solver's columns in ioStore; inExpectedNeighbours is the count of a full neighbourhood.
   DfsphSolver(ParticleStore& ioStore, const SolverDesc& inDesc, float inExpectedNeighbours);
+  /// The density solve's tolerance from the next step on.
+  void setDensityTolerance(float inTolerance) { m_desc.densityTolerance = inTolerance; }
 
   /// rho_i (with walls, into the density column), alpha_i, the neighbour counts and the wall gradients.
   void computeDensityAndFactor(const DfsphContext& inCtx, ParticleStore& ioStore);

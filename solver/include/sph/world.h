@@ -109,6 +109,12 @@ class World {
   Result<bool> steer(std::size_t inCollider, float inDegrees, float inDegreesPerSecond = 60.0f);
   /// The motion angle of collider k now [deg] (0 without a motion).
   float angle(std::size_t inCollider) const;
+  /// Switches effect k (in the scene's order) off or on; an effect switched off runs nothing (its columns
+  /// stay, its own clock waits).
+  Result<bool> setEffectOn(std::size_t inEffect, bool inOn);
+  bool effectOn(std::size_t inEffect) const;
+  /// DFSPH's density tolerance from now on (SolverDesc::densityTolerance).
+  Result<bool> setDensityTolerance(float inTolerance);
   /// Every emitter may emit its whole volume again (the pot refilled).
   void refill();
   /// Removes every particle (the cup emptied, the spills wiped).
