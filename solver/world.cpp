@@ -109,6 +109,12 @@ Result<bool> World::setDensityTolerance(float inTolerance) {
   return true;
 }
 
+Result<bool> World::setPourTemperature(float inCelsius) {
+  if (!(inCelsius >= -40.0f && inCelsius <= 100.0f)) return Errors{"pour temperature: expected degrees Celsius in [-40, 100]"};
+  for (EmitterDesc& e : m_impl->m_scene.emitters) e.temperature = inCelsius;
+  return true;
+}
+
 void World::refill() {
   for (Emitter& e : m_impl->m_emitters) {
     Emitter::Progress p = e.progress();

@@ -113,19 +113,20 @@ TEST(InputLog, ARecordedLogReplaysToTheSameState) {
     if (frame == 50) act(*live, {InputEvent::Kind::Refill});
     if (frame == 52) act(*live, {InputEvent::Kind::Effect, 0.0, 0, 0.0f});      // viscosity off
     if (frame == 55) act(*live, {InputEvent::Kind::Tolerance, 0.0, 0, 0.001f});
+    if (frame == 56) act(*live, {InputEvent::Kind::Temperature, 0.0, 0, 60.0f});
     live->advanceTo(frame / 30.0);
   }
   // Replayed from the log's text.
   auto parsed = parseInputLog(formatInputLog(log), "live.inputs");
   ASSERT_TRUE(parsed.ok()) << parsed.message();
-  ASSERT_EQ(parsed.value().events.size(), 6u);
+  ASSERT_EQ(parsed.value().events.size(), 7u);
   auto replay = std::move(World::create(scene, 2).value());
   std::size_t next = 0;
   for (int frame = 1; frame <= 60; ++frame) {
     ASSERT_TRUE(applyInputs(*replay, parsed.value(), next).ok());
     replay->advanceTo(frame / 30.0);
   }
-  EXPECT_EQ(next, 6u);
+  EXPECT_EQ(next, 7u);
   EXPECT_FALSE(replay->effectOn(0));
   EXPECT_EQ(replay->particles().size(), live->particles().size());
   EXPECT_EQ(replay->stateHash(), live->stateHash());
@@ -158,7 +159,7 @@ TEST(InputLog, BadLogsAreRefusedWithTheLine) {
   const std::string m = bad.message();
   EXPECT_NE(m.find("b.inputs: line 3: times must not decrease"), std::string::npos) << m;
   EXPECT_NE(m.find("b.inputs: line 4: expected a time in seconds"), std::string::npos) << m;
-  EXPECT_NE(m.find("b.inputs: line 5: unknown event \"pour\"; valid: tilt, refill, empty, effect, tolerance, end"), std::string::npos) << m;
+  EXPECT_NE(m.find("b.inputs: line 5: unknown event \"pour\"; valid: tilt, refill, empty, effect, tolerance, temperature, end"), std::string::npos) << m;
   EXPECT_NE(m.find("b.inputs: line 6: expected \"tilt <collider index> <degrees"), std::string::npos) << m;
   EXPECT_NE(m.find("b.inputs: line 7: unexpected \"now\""), std::string::npos) << m;
   EXPECT_FALSE(readInputLog("/nonexistent/x.inputs").ok());

@@ -69,6 +69,7 @@ struct Shared {
   double timeScale = 1.0; // the simulation keeps to at most this much simulated time per wall second
   std::vector<uint8_t> effectOn;  // each of the scene's effects switched on
   float tolerance = -1.0f;        // DFSPH's density tolerance now (-1: WCSPH)
+  float pourTemperature = 20.0f;  // of what the emitters pour [deg C]
 };
 
 /// The box of the first still mesh (the cup), for the panel's "in the cup".
@@ -185,6 +186,7 @@ void simulate(const sph::SceneDesc& inScene, int inThreads, const sph::InputLog*
     ioShared.effectOn.resize(world->effects().size());
     for (std::size_t k = 0; k < world->effects().size(); ++k) ioShared.effectOn[k] = world->effectOn(k);
     ioShared.tolerance = inScene.solver.type == sph::SolverType::Dfsph ? world->scene().solver.densityTolerance : -1.0f;
+    if (!world->scene().emitters.empty()) ioShared.pourTemperature = world->scene().emitters[0].temperature;
     if (ioShared.hand >= 0) ioShared.angle = world->angle(std::size_t(ioShared.hand));
     if (!world->emitters().empty()) {
       const sph::Emitter& e = world->emitters()[0];
@@ -501,8 +503,9 @@ void drawLoop(sph::gl::Context& ioCtx, sph::gl::SceneRenderer& ioRenderer, Input
         m.paused = shared.paused;
         m.effectOn = shared.effectOn;
         m.tolerance = shared.tolerance;
+        m.pourTemperature = shared.pourTemperature;
       }
-      for (const sph::EffectDesc& e : inEffects) m.effects.push_back(e.type);
+      for (const sph::EffectDesc& e : inEffects) m.effects.push_back(e.type), m.heat = m.heat || e.type == "heat";
       m.effectOn.resize(m.effects.size(), 1);
       m.recording = ioRecord.on, m.recordPath = ioRecord.on ? ioRecord.path : "", m.steam = inSteam;
       const sph::gl::PanelActions a = ioPanel->draw(m, *ioInput.view);
@@ -529,6 +532,8 @@ void drawLoop(sph::gl::Context& ioCtx, sph::gl::SceneRenderer& ioRenderer, Input
       if (a.empty) shared.pending.push_back({sph::InputEvent::Kind::Empty});
       if (a.effect >= 0) shared.pending.push_back({sph::InputEvent::Kind::Effect, 0.0, a.effect, a.effectOn ? 1.0f : 0.0f});
       if (a.tolerance > 0.0f) shared.pending.push_back({sph::InputEvent::Kind::Tolerance, 0.0, 0, a.tolerance});
+      if (a.pourTemperature > -100.0f)
+        shared.pending.push_back({sph::InputEvent::Kind::Temperature, 0.0, 0, a.pourTemperature});
       if (a.pause) shared.paused = !shared.paused;
       if (a.step) shared.paused = true, shared.stepOnce = true;
       if (a.reset) shared.reset = true;

@@ -96,6 +96,10 @@ PanelActions ViewerPanel::draw(const PanelModel& inM, ViewOptions& ioView) {
   ImGui::SameLine();
   if (ImGui::SmallButton("milk")) tea = 2;
   a.tea = tea;
+  if (inM.heat && inM.hand) {
+    float t = inM.pourTemperature;
+    if (ImGui::SliderFloat("poured at [C]", &t, 20.0f, 100.0f, "%.0f")) a.pourTemperature = t;
+  }
   ImGui::Separator();
   // The readout, honest about real time: below 1 it says how far behind, and what buys speed back.
   ImGui::Text("%.0f fps   t = %.2f s   %u particles", inM.fps, inM.simTime, inM.particles);

@@ -28,6 +28,8 @@ struct PanelModel {
   std::vector<std::string> effects;  ///< the scene's effects, in order
   std::vector<uint8_t> effectOn;     ///< each switched on
   float tolerance = -1;              ///< DFSPH's density tolerance (-1: WCSPH)
+  float pourTemperature = 20;        ///< [deg C] of the tea the pot pours
+  bool heat = false;                 ///< the scene lists heat (the temperature matters)
 };
 
 /// What the user asked for this frame.
@@ -40,6 +42,7 @@ struct PanelActions {
   int effect = -1;  ///< an effect switched (its index), to effectOn
   bool effectOn = true;
   float tolerance = -1;  ///< a new density tolerance (-1: unchanged)
+  float pourTemperature = -1000;  ///< a new temperature for the poured tea (-1000: unchanged)
 };
 
 class ViewerPanel {

@@ -28,6 +28,9 @@ std::string formatInputLog(const InputLog& inLog) {
         std::snprintf(line, sizeof line, "%.17g effect %d %s\n", e.time, e.collider, e.degrees != 0.0f ? "on" : "off");
         break;
       case InputEvent::Kind::Tolerance: std::snprintf(line, sizeof line, "%.17g tolerance %.9g\n", e.time, double(e.degrees)); break;
+      case InputEvent::Kind::Temperature:
+        std::snprintf(line, sizeof line, "%.17g temperature %.9g\n", e.time, double(e.degrees));
+        break;
     }
     out += line;
   }
@@ -91,6 +94,12 @@ Result<InputLog> parseInputLog(const std::string& inText, const std::string& inF
         continue;
       }
       e.degrees = state == "on" ? 1.0f : 0.0f;
+    } else if (kind == "temperature") {
+      e.kind = InputEvent::Kind::Temperature;
+      if (!(words >> e.degrees) || !(e.degrees >= -40.0f && e.degrees <= 100.0f)) {
+        errors.push_back(where + "expected \"temperature <degrees Celsius in [-40, 100]>\"");
+        continue;
+      }
     } else if (kind == "tolerance") {
       e.kind = InputEvent::Kind::Tolerance;
       if (!(words >> e.degrees) || !(e.degrees >= 1e-6f && e.degrees <= 0.1f)) {
@@ -98,7 +107,7 @@ Result<InputLog> parseInputLog(const std::string& inText, const std::string& inF
         continue;
       }
     } else {
-      errors.push_back(where + "unknown event \"" + kind + "\"; valid: tilt, refill, empty, effect, tolerance, end");
+      errors.push_back(where + "unknown event \"" + kind + "\"; valid: tilt, refill, empty, effect, tolerance, temperature, end");
       continue;
     }
     if (words >> extra) {
@@ -138,6 +147,7 @@ Result<bool> applyInput(World& ioWorld, const InputEvent& inEvent) {
     case InputEvent::Kind::Empty: ioWorld.removeAllParticles(); return true;
     case InputEvent::Kind::Effect: return ioWorld.setEffectOn(static_cast<std::size_t>(inEvent.collider), inEvent.degrees != 0.0f);
     case InputEvent::Kind::Tolerance: return ioWorld.setDensityTolerance(inEvent.degrees);
+    case InputEvent::Kind::Temperature: return ioWorld.setPourTemperature(inEvent.degrees);
   }
   return true;
 }

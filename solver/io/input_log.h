@@ -8,6 +8,7 @@
 //   <time s> empty                           World::removeAllParticles
 //   <time s> effect <index> on|off           World::setEffectOn
 //   <time s> tolerance <eta>                 World::setDensityTolerance
+//   <time s> temperature <deg C>             World::setPourTemperature
 //   <time s> end                             the recording stopped here (optional, last)
 //
 // Times (written to round-trip exactly) do not decrease. An event acts at the first frame boundary at or after its time (the viewer logs
@@ -25,10 +26,10 @@ namespace sph {
 class World;
 
 struct InputEvent {
-  enum class Kind { Tilt, Refill, Empty, Effect, Tolerance } kind = Kind::Tilt;
+  enum class Kind { Tilt, Refill, Empty, Effect, Tolerance, Temperature } kind = Kind::Tilt;
   double time = 0.0;     ///< simulated time it acts at [s]
   int collider = 0;      ///< tilt: the collider steered; effect: the effect's index
-  float degrees = 0.0f;  ///< tilt: the angle it turns to; effect: 1 on, 0 off; tolerance: eta
+  float degrees = 0.0f;  ///< tilt: the angle it turns to; effect: 1 on, 0 off; tolerance: eta; temperature: deg C
 };
 
 struct InputLog {

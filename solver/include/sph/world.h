@@ -115,6 +115,8 @@ class World {
   bool effectOn(std::size_t inEffect) const;
   /// DFSPH's density tolerance from now on (SolverDesc::densityTolerance).
   Result<bool> setDensityTolerance(float inTolerance);
+  /// The temperature [deg C] of what every emitter emits from now on (the heat effect reads it).
+  Result<bool> setPourTemperature(float inCelsius);
   /// Every emitter may emit its whole volume again (the pot refilled).
   void refill();
   /// Removes every particle (the cup emptied, the spills wiped).
