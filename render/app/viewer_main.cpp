@@ -629,8 +629,8 @@ int main(int argc, char** argv) {
   sim.join();
   const int status = record.stop(shared, o.common.scene);
   if (shared.stopped)
-    std::printf("stopped at t = %.4f s: %u particles, final state hash %016llx\n", shared.simTime, shared.particles,
-                static_cast<unsigned long long>(shared.hash));
+    std::printf("stopped at t = %.4f s: %u particles, final state hash %016llx\ncup %.1f ml, pot %.1f ml left\n",
+                shared.simTime, shared.particles, static_cast<unsigned long long>(shared.hash), shared.cupMl, shared.potMl);
   const int errors = ctx.value()->errorCount();
   if (errors > 0) std::fprintf(stderr, "teapour_view: %d GL errors\n", errors);
   return errors == 0 ? status : 1;
