@@ -462,6 +462,7 @@ void drawLoop(sph::gl::Context& ioCtx, sph::gl::SceneRenderer& ioRenderer, Input
   GLFWwindow* win = ioCtx.window();
   Drawn drawn;
   int recordings = 0;
+  long drawnFrames = 0;
   int frames = 0, shots = 0;
   double fps = 0;
   auto fpsStart = Clock::now();
@@ -554,10 +555,12 @@ void drawLoop(sph::gl::Context& ioCtx, sph::gl::SceneRenderer& ioRenderer, Input
       glfwSetWindowShouldClose(win, GLFW_TRUE);
     }
     ioCtx.present();
-    ++frames;
+    ++frames, ++drawnFrames;
     const double dt = std::chrono::duration<double>(Clock::now() - fpsStart).count();
     if (dt > 0.5) fps = frames / dt, frames = 0, fpsStart = Clock::now();
   }
+  const double wall = std::chrono::duration<double>(Clock::now() - runStart).count();
+  std::printf("drew %ld frames in %.1f s (%.1f per second)\n", drawnFrames, wall, wall > 0 ? drawnFrames / wall : 0.0);
 }
 
 }  // namespace
