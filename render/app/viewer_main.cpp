@@ -417,16 +417,17 @@ struct Recorder {
   bool on = false;
   int frames = 0;
   int width = 0, height = 0;
+  float fps = 30.0f;  // the scene's frame rate: one video frame per simulated frame
 
   /// The input log's path: the MP4's with .inputs.
   std::string logPath() const { return path.substr(0, path.rfind('.')) + ".inputs"; }
-  sph::Result<bool> start(const std::string& inPath, int inWidth, int inHeight, float inFps, Shared& ioShared) {
+  sph::Result<bool> start(const std::string& inPath, int inWidth, int inHeight, Shared& ioShared) {
     if (!sph::gl::haveFfmpeg()) return sph::Errors{"recording needs ffmpeg on the PATH (apt-get install ffmpeg)"};
     std::error_code ec;
     const std::filesystem::path parent = std::filesystem::path(inPath).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent, ec);
     if (ec) return sph::Errors{inPath + ": cannot create " + parent.string() + " (" + ec.message() + ")"};
-    if (auto ok = capture.open("", inWidth, inHeight, inFps, inPath); !ok) return ok;
+    if (auto ok = capture.open("", inWidth, inHeight, fps, inPath); !ok) return ok;
     path = inPath, on = true, frames = 0, width = inWidth, height = inHeight;
     std::lock_guard lock(ioShared.mutex);
     ioShared.lockstep = true;
@@ -523,7 +524,7 @@ void drawLoop(sph::gl::Context& ioCtx, sph::gl::SceneRenderer& ioRenderer, Input
         } else {
           char name[64];
           std::snprintf(name, sizeof name, "out/recordings/pour_%03d.mp4", recordings++);
-          if (auto ok = ioRecord.start(name, ioCtx.width(), ioCtx.height(), 30.0f, shared); !ok)
+          if (auto ok = ioRecord.start(name, ioCtx.width(), ioCtx.height(), shared); !ok)
             std::fprintf(stderr, "teapour_view: %s", ok.message().c_str());
         }
       }
@@ -613,8 +614,9 @@ int main(int argc, char** argv) {
     script = std::move(read.value());
   }
   Recorder record;
+  record.fps = scene.value().frameRate;
   if (!o.record.empty())
-    if (auto ok = record.start(o.record, ctx.value()->width(), ctx.value()->height(), scene.value().frameRate, shared); !ok)
+    if (auto ok = record.start(o.record, ctx.value()->width(), ctx.value()->height(), shared); !ok)
       return fail(ok.message().substr(0, ok.message().size() - 1));
   const bool steam = std::any_of(scene.value().effects.begin(), scene.value().effects.end(),
                                  [](const sph::EffectDesc& inE) { return inE.type == "steam"; });
