@@ -77,7 +77,7 @@ Result<bool> World::steer(std::size_t inCollider, float inDegrees, float inDegre
   const float t0 = static_cast<float>(now);
   if (m.keys.empty() || m.keys.back().first < t0) m.keys.emplace_back(t0, deg);
   const float seconds = std::max(std::abs(inDegrees - deg) / inDegreesPerSecond, 0.05f);
-  const float t1 = std::nextafter(std::max(t0 + seconds, t0), 1e30f);
+  const float t1 = std::nextafter(t0 + seconds, 1e30f);  // strictly after t0, even where seconds rounds away
   m.keys.emplace_back(t1, inDegrees);
   return true;
 }

@@ -285,15 +285,15 @@ void AirGrid::addForces(const TaskPool& inPool, float inDt) {
     for (int j = 0; j <= ny; ++j)
       for (int i = 0; i <= nx; ++i) {
         if (j < ny && k < nz) {
-          const float a = fxAt(m_fx, std::max(i - 1, 0), j, k), c = fxAt(m_fx, std::min(i, nx - 1), j, k);
+          const float a = m_fx[m_f.index(std::max(i - 1, 0), j, k)], c = m_fx[m_f.index(std::min(i, nx - 1), j, k)];
           m_u[u(i, j, k)] += 0.5f * (a + c) * inDt;
         }
         if (i < nx && k < nz) {
-          const float a = fxAt(m_fy, i, std::max(j - 1, 0), k), c = fxAt(m_fy, i, std::min(j, ny - 1), k);
+          const float a = m_fy[m_f.index(i, std::max(j - 1, 0), k)], c = m_fy[m_f.index(i, std::min(j, ny - 1), k)];
           m_v[v(i, j, k)] += 0.5f * (a + c) * inDt;
         }
         if (i < nx && j < ny) {
-          const float a = fxAt(m_fz, i, j, kb), c = fxAt(m_fz, i, j, kc);
+          const float a = m_fz[m_f.index(i, j, kb)], c = m_fz[m_f.index(i, j, kc)];
           m_w[w(i, j, k)] += 0.5f * (a + c) * inDt;
         }
       }
@@ -420,9 +420,9 @@ void AirGrid::project(const TaskPool& inPool) {
   // water whatever the residual, which only leaves the flow that slightly compressible.
   const double tolerance = std::max(1e-2 * bNorm, 1e-6 * std::sqrt(double(n)));
   std::copy(m_z.begin(), m_z.end(), d);
-  m_iterations = 0;
+  int iterations = 0;
   double rr = 0.0;
-  while (m_iterations < m_p.maxIterations) {
+  while (iterations < m_p.maxIterations) {
     const double dq = slabs([&](std::size_t inA, std::size_t inB) { return applyRange(d, inA, inB, true); });
     if (!(dq > 0.0)) break;
     const float alpha = static_cast<float>(rz / dq);
@@ -441,7 +441,7 @@ void AirGrid::project(const TaskPool& inPool) {
     });
     rr = 0.0;
     for (double p : rrPart) rr += p;
-    ++m_iterations;
+    ++iterations;
     if (std::sqrt(rr) <= tolerance) break;
     const float beta = static_cast<float>(rzNew / rz);
     rz = rzNew;

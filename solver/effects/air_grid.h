@@ -71,8 +71,6 @@ class AirGrid {
   float ambientVapour() const { return m_ambient; }
   /// The step above over inDt seconds, ending at time inTime.
   void step(const TaskPool& inPool, float inDt, double inTime);
-  /// Iterations the last pressure solve took.
-  int lastIterations() const { return m_iterations; }
 
   /// The whole state, for checkpoints; load() checks sizes and finiteness and changes nothing on failure.
   void save(ByteWriter& ioW) const;
@@ -93,7 +91,6 @@ class AirGrid {
   void relocateCovered();
   void advectVelocity(const TaskPool& inPool, float inDt);
   void addForces(const TaskPool& inPool, float inDt);
-  float fxAt(const std::vector<float>& inF, int i, int j, int k) const { return inF[m_f.index(i, j, k)]; }
   void addNoise(const TaskPool& inPool, double inTime);
   void applyBoundary();
   void project(const TaskPool& inPool);
@@ -118,7 +115,6 @@ class AirGrid {
   static constexpr uint32_t kNoSource = ~0u;
   std::vector<float> m_weightsSL, m_taken; ///< their weights, and how much of each source was taken,
   std::vector<float> m_velocity;           ///< and each cell's transport velocity
-  int m_iterations = 0;
   std::vector<float> m_noise, m_noisePrevious;  ///< curl-noise velocity per lattice point, 3 floats
   int m_noiseLo[3] = {0, 0, 0}, m_noiseN[3] = {2, 2, 2};
   double m_noiseTime = -1.0;   ///< the time of the noise the flow holds (-1: none yet)

@@ -81,10 +81,11 @@ void HeatCleary1999::apply(const EffectContext& inCtx) {
   // Cleary & Monaghan's explicit limit for conduction, dt <= 0.1 rho c h^2 / k.
   const float limit = m_p.conductivity > 0.0f ? 0.1f * m_rho0 * m_p.heatCapacity * inCtx.h * inCtx.h / m_p.conductivity : 1e30f;
   const int steps = std::max(1, static_cast<int>(std::ceil(elapsed / limit)));
-  for (int s = 0; s < steps; ++s) advance(inCtx, static_cast<float>(elapsed / steps));
+  for (int s = 0; s < steps; ++s) advance(inCtx, static_cast<float>(elapsed / steps), s == 0);
 }
 
-void HeatCleary1999::advance(const EffectContext& inCtx, float inDt) {
+template <bool kMeasure, class K>
+void HeatCleary1999::conduct(const EffectContext& inCtx, const K& inK) {
   using F = simd::FloatW;
   const FluidView& v = inCtx.view;
   float* temp = m_store.floats(m_temperature);
@@ -92,30 +93,87 @@ void HeatCleary1999::advance(const EffectContext& inCtx, float inDt) {
   float* area = m_store.floats(m_areaColumn);
   const float eta2 = 0.01f * inCtx.h * inCtx.h, k2 = 2.0f * m_p.conductivity, c = m_p.heatCapacity;
   const float invKappaAir = 1.0f / m_kappaAir;
-  // 1. Conduction and the colour gradient, one neighbour walk.
-  withKernel(inCtx.kernel, inCtx.h, [&](const auto& inK) {
-    inCtx.pool.parallelFor(v.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-      CellGather<F, 2> gather(inCtx.neighbours.grid, v.x, v.y, v.z, {v.vol, temp});
-      for (uint32_t i = inBegin; i < inEnd;) {
-        const uint32_t groupEnd = gather.gather(i, inEnd);
-        for (; i < groupEnd; ++i) {
-          const F ti(temp[i]);
-          F cond(0.0f), gx(0.0f), gy(0.0f), gz(0.0f);
-          gather.forEachChunk(v.x[i], v.y[i], v.z[i], [&](uint32_t inJ, auto inMask, F inDx, F inDy, F inDz, F inR2) {
-            const F volj = simd::load<F>(gather.col(0) + inJ), tj = simd::load<F>(gather.col(1) + inJ);
-            const F g = simd::select(inMask, volj * inK.gradScale(simd::sqrt(inR2)), F(0.0f));
-            // x_ij . grad W = r^2 gradScale; the self pair has r = 0 and adds nothing.
-            cond = simd::fma(g * inR2 / (inR2 + F(eta2)), ti - tj, cond);
+  inCtx.pool.parallelFor(v.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    CellGather<F, 2> gather(inCtx.neighbours.grid, v.x, v.y, v.z, {v.vol, temp});
+    for (uint32_t i = inBegin; i < inEnd;) {
+      const uint32_t groupEnd = gather.gather(i, inEnd);
+      for (; i < groupEnd; ++i) {
+        const F ti(temp[i]);
+        F cond(0.0f), gx(0.0f), gy(0.0f), gz(0.0f);
+        gather.forEachChunk(v.x[i], v.y[i], v.z[i], [&](uint32_t inJ, auto inMask, F inDx, F inDy, F inDz, F inR2) {
+          const F volj = simd::load<F>(gather.col(0) + inJ), tj = simd::load<F>(gather.col(1) + inJ);
+          const F g = simd::select(inMask, volj * inK.gradScale(simd::sqrt(inR2)), F(0.0f));
+          // x_ij . grad W = r^2 gradScale; the self pair has r = 0 and adds nothing.
+          cond = simd::fma(g * inR2 / (inR2 + F(eta2)), ti - tj, cond);
+          if constexpr (kMeasure) {
             gx = simd::fma(g, inDx, gx);
             gy = simd::fma(g, inDy, gy);
             gz = simd::fma(g, inDz, gz);
-          });
-          rate[i] = k2 * simd::reduceAdd(cond) / (v.rho[i] * c);
+          }
+        });
+        rate[i] = k2 * simd::reduceAdd(cond) / (v.rho[i] * c);
+        if constexpr (kMeasure) {
           const float ax = simd::reduceAdd(gx) + v.wgx[i], ay = simd::reduceAdd(gy) + v.wgy[i], az = simd::reduceAdd(gz) + v.wgz[i];
           area[i] = v.vol[i] * std::sqrt(ax * ax + ay * ay + az * az) * invKappaAir;
         }
       }
+    }
+  });
+}
+
+void HeatCleary1999::measureSolids(const EffectContext& inCtx) {
+  // Each particle's conductance to each solid with a heat capacity, for particles within h of one (the
+  // density pass's clearance): positions only, so once per own step.
+  const FluidView& v = inCtx.view;
+  const auto clearanceCol = m_store.findColumn("wall_clearance");
+  const float* clearance = clearanceCol ? m_store.floats(*clearanceCol) : nullptr;
+  const uint32_t blocks = TaskPool::blockCount(v.n, kStreamBlock);
+  m_ua.resize(m_solids.size());
+  m_sumUa.assign(m_solids.size(), 0.0);
+  for (std::size_t b = 0; b < m_solids.size() && b < inCtx.prims.size() && clearance; ++b) {
+    const ColliderDesc& solid = m_solids[b];
+    if (solid.heatCapacity <= 0.0f) continue;
+    const Primitive& prim = inCtx.prims[b];
+    const float skin = 0.5f * m_spacing / solid.conductivity;
+    std::vector<double> conductance(blocks, 0.0);
+    std::vector<float>& uas = m_ua[b];
+    uas.resize(v.n);
+    inCtx.pool.parallelFor(v.n, kStreamBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+      for (uint32_t i = inBegin; i < inEnd; ++i) {
+        uas[i] = 0.0f;
+        if (!(clearance[i] < inCtx.h)) continue;
+        float d[5];
+        Vec3 n[5];
+        const int count = prim.walls(v.x[i], v.y[i], v.z[i], inCtx.h, d, n);
+        float ua = 0.0f;
+        for (int k = 0; k < count; ++k) {
+          if (!(d[k] < inCtx.h)) continue;
+          const float dc = std::max(d[k], 0.5f * m_spacing);
+          const float contact = v.vol[i] * std::abs(inCtx.wallTable.dphi(std::max(d[k], 0.0f))) / m_kappaWall;
+          ua += contact / (dc / m_p.conductivity + skin);
+        }
+        uas[i] = ua;
+        conductance[inBlock] += ua;
+      }
     });
+    for (double g : conductance) m_sumUa[b] += g;
+  }
+}
+
+void HeatCleary1999::advance(const EffectContext& inCtx, float inDt, bool inMeasure) {
+  const FluidView& v = inCtx.view;
+  float* temp = m_store.floats(m_temperature);
+  float* rate = m_store.floats(m_rate);
+  const float* area = m_store.floats(m_areaColumn);
+  const float c = m_p.heatCapacity;
+  // 1. Conduction, and (once per own step) the colour gradient's areas, in one neighbour walk.
+  withKernel(inCtx.kernel, inCtx.h, [&](const auto& inK) {
+    if (inMeasure) {
+      conduct<true>(inCtx, inK);
+      measureSolids(inCtx);
+    } else {
+      conduct<false>(inCtx, inK);
+    }
   });
   // 2. The air at the free surface: convection and evaporation, with per-block sums for the ledger (a
   //    fixed order: the same totals on any thread count).
@@ -144,45 +202,22 @@ void HeatCleary1999::advance(const EffectContext& inCtx, float inDt) {
     m_ledger.evaporated += evaporated[b];
     m_area += surface[b];
   }
-  // 3. The solids with a heat capacity, for particles within h of one (the density pass's clearance).
-  const auto clearanceCol = m_store.findColumn("wall_clearance");
-  const float* clearance = clearanceCol ? m_store.floats(*clearanceCol) : nullptr;
-  for (std::size_t b = 0; b < m_solids.size() && b < inCtx.prims.size() && clearance; ++b) {
+  // 3. The solids with a heat capacity, through the conductances measured at the own step's start.
+  for (std::size_t b = 0; b < m_solids.size() && b < m_ua.size(); ++b) {
     const ColliderDesc& solid = m_solids[b];
-    if (solid.heatCapacity <= 0.0f) continue;
-    const Primitive& prim = inCtx.prims[b];
-    const float skin = 0.5f * m_spacing / solid.conductivity, tb = m_solidT[b];
-    std::vector<double> conductance(blocks, 0.0);
-    m_ua.resize(v.n);
-    inCtx.pool.parallelFor(v.n, kStreamBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
-      for (uint32_t i = inBegin; i < inEnd; ++i) {
-        m_ua[i] = 0.0f;
-        if (!(clearance[i] < inCtx.h)) continue;
-        float d[5];
-        Vec3 n[5];
-        const int count = prim.walls(v.x[i], v.y[i], v.z[i], inCtx.h, d, n);
-        float ua = 0.0f;
-        for (int k = 0; k < count; ++k) {
-          if (!(d[k] < inCtx.h)) continue;
-          const float dc = std::max(d[k], 0.5f * m_spacing);
-          const float contact = v.vol[i] * std::abs(inCtx.wallTable.dphi(std::max(d[k], 0.0f))) / m_kappaWall;
-          ua += contact / (dc / m_p.conductivity + skin);
-        }
-        m_ua[i] = ua;
-        conductance[inBlock] += ua;
-      }
-    });
+    if (solid.heatCapacity <= 0.0f || m_ua[b].size() != v.n) continue;
+    const std::vector<float>& uas = m_ua[b];
+    const float tb = m_solidT[b];
     // A solid of little heat capacity under much contact would overshoot in one explicit step: the
     // exchange is then slowed to half of what would bring it to its contacts' temperature within the
     // step, on both sides, so heat is still conserved (the step: create() bounds the particles' side).
-    double sumUa = 0.0;
-    for (double g : conductance) sumUa += g;
+    const double sumUa = m_sumUa[b];
     const float slow = sumUa * inDt > 0.5 * solid.heatCapacity ? static_cast<float>(0.5 * solid.heatCapacity / (sumUa * inDt)) : 1.0f;
     std::vector<double> in(blocks, 0.0);
     inCtx.pool.parallelFor(v.n, kStreamBlock, [&](uint32_t inBlock, uint32_t inBegin, uint32_t inEnd, uint32_t) {
       for (uint32_t i = inBegin; i < inEnd; ++i) {
-        if (m_ua[i] == 0.0f) continue;
-        const float q = slow * m_ua[i] * (tb - temp[i]);
+        if (uas[i] == 0.0f) continue;
+        const float q = slow * uas[i] * (tb - temp[i]);
         rate[i] += q / (v.m[i] * c);
         in[inBlock] += double(q) * inDt;
       }

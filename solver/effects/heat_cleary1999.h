@@ -74,8 +74,13 @@ class HeatCleary1999 final : public Effect {
   double surfaceArea() const { return m_area; }
 
  private:
-  /// One explicit step of length inDt over every exchange.
-  void advance(const EffectContext& inCtx, float inDt);
+  /// One explicit step of length inDt over every exchange; inMeasure (the own step's first sub-step) also
+  /// takes the free-surface areas and the solids' conductances, which depend on the positions alone.
+  void advance(const EffectContext& inCtx, float inDt, bool inMeasure);
+  /// The conduction walk's rates, and with kMeasure the areas.
+  template <bool kMeasure, class K>
+  void conduct(const EffectContext& inCtx, const K& inK);
+  void measureSolids(const EffectContext& inCtx);
 
   Params m_p;
   ParticleStore& m_store;
@@ -88,7 +93,8 @@ class HeatCleary1999 final : public Effect {
   Ledger m_ledger;                      ///< state
   double m_area = 0.0;
   bool m_airBySteam = false;
-  std::vector<float> m_ua;              ///< scratch: each particle's conductance to the solid in turn
+  std::vector<std::vector<float>> m_ua; ///< each particle's conductance to each solid, this own step
+  std::vector<double> m_sumUa;          ///< their sums per solid
 };
 
 }  // namespace sph

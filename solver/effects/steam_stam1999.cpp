@@ -53,16 +53,16 @@ class SteamStam1999 final : public Effect {
         m_grid(inOrigin, inNx, inNy, inNz, inP.cell,
                AirGrid::Params{inSetup.scene.air.temperature, inSetup.scene.air.humidity, inSetup.scene.gravity,
                                inP.vorticity, inP.noise, inP.noiseScale, 60}),
-        m_colliders(inSetup.scene.colliders),
         m_particleVolume(inSetup.scene.fluid.spacing * inSetup.scene.fluid.spacing * inSetup.scene.fluid.spacing) {
     m_heat.handAirToSteam();
     // Static solids once; moving ones are found again every air step, within their bounding spheres.
     AirField& f = m_grid.field();
     std::vector<uint8_t> solid(f.cells(), 0);
     const float near = 0.5f * f.cell;
-    for (std::size_t b = 0; b < inSetup.prims.size() && b < m_colliders.size(); ++b) {
+    const std::vector<ColliderDesc>& colliders = inSetup.scene.colliders;
+    for (std::size_t b = 0; b < inSetup.prims.size() && b < colliders.size(); ++b) {
       const Primitive& p = inSetup.prims[b];
-      if (m_colliders[b].motion.active()) {
+      if (colliders[b].motion.active()) {
         const Vec3 lo = p.mesh->lo(), hi = p.mesh->hi();
         m_moving.push_back({b, (lo + hi) * 0.5f, 0.5f * length(hi - lo)});
         continue;
@@ -214,7 +214,6 @@ class SteamStam1999 final : public Effect {
   HeatCleary1999& m_heat;
   ParticleStore& m_store;
   AirGrid m_grid;
-  std::vector<ColliderDesc> m_colliders;
   float m_particleVolume;
   std::vector<Moving> m_moving;
   std::vector<uint32_t> m_count, m_cellOf;
