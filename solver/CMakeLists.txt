@@ -14,6 +14,9 @@ add_library(sph_solver STATIC
   effects/effect_registry.cpp
   effects/viscosity_muller2003.cpp
   effects/xsph.cpp
+  effects/free_surface.cpp
+  effects/surface_tension_akinci2013.cpp
+  effects/adhesion_akinci2013.cpp
   effects/heat_cleary1999.cpp
   effects/air_grid.cpp
   effects/steam_stam1999.cpp

@@ -231,14 +231,15 @@ Result<bool> World::Impl::fillBlocks(float inMass, float& outTopZ, float& outLow
       return Errors{"scene: a block holds " + std::to_string(total) + " particles (limit " +
                     std::to_string(kMaxParticles) + "); raise fluid.spacing or shrink the block"};
     }
-    // A cylinder keeps the lattice points inside the ellipse inscribed in the box's x-y extent; a block
+    // A cylinder keeps the lattice points inside the ellipse inscribed in the box's x-y extent, an
+    // ellipsoid those inside the one inscribed in the box; a block
     // clear of walls drops those closer than s/2 to a collider, as an emitter does (a fill that follows
     // a curved vessel: a cylinder wider than the pot's foot, clipped by the pot's wall).
     const Vec3 centre = (b.min + b.max) * 0.5f, half = (b.max - b.min) * 0.5f;
     const auto keep = [&](const Vec3& inP) {
-      if (b.cylinder) {
-        const float u = (inP.x - centre.x) / half.x, v = (inP.y - centre.y) / half.y;
-        if (u * u + v * v > 1.0f) return false;
+      if (b.shape != BlockShape::Box) {
+        const float u = (inP.x - centre.x) / half.x, v = (inP.y - centre.y) / half.y, w = (inP.z - centre.z) / half.z;
+        if (u * u + v * v + (b.shape == BlockShape::Ellipsoid ? w * w : 0.0f) > 1.0f) return false;
       }
       if (b.clearOfWalls)
         for (const Primitive& prim : m_prims)

@@ -29,6 +29,7 @@ add_executable(sph_tests
   non_finite_test.cpp
   heat_test.cpp
   steam_test.cpp
+  surface_tension_test.cpp
   input_log_test.cpp
 )
 target_link_libraries(sph_tests PRIVATE sph_solver GTest::gtest GTest::gtest_main)

@@ -32,7 +32,7 @@ inline ViewOptions teaView(const char* inPreset = "realtime") {
 inline SceneDesc cupScene(float inDepth, bool inWholeFloor = false) {
   const float s = 0.0025f, half = inWholeFloor ? 0.03f : 0.016f;
   SceneDesc scene = sph::test::blockScene({-half, -half, 0.0065f}, {half, half, 0.0065f + inDepth}, s);
-  scene.blocks[0].cylinder = inWholeFloor;
+  if (inWholeFloor) scene.blocks[0].shape = BlockShape::Cylinder;
   scene.blocks[0].clearOfWalls = inWholeFloor;
   scene.colliders.push_back(sph::test::ground(0.0f));
   ColliderDesc cup;

@@ -118,6 +118,8 @@ Result<std::unique_ptr<Effect>> createEffect(const EffectDesc& inDesc, const Eff
 Result<std::unique_ptr<Effect>> makeViscosityMuller2003(const std::vector<float>& inValues, const EffectSetup& inSetup);
 Result<std::unique_ptr<Effect>> makeXsph(const std::vector<float>& inValues, const EffectSetup& inSetup);
 Result<std::unique_ptr<Effect>> makeHeatCleary1999(const std::vector<float>& inValues, const EffectSetup& inSetup);
+Result<std::unique_ptr<Effect>> makeSurfaceTensionAkinci2013(const std::vector<float>& inValues, const EffectSetup& inSetup);
+Result<std::unique_ptr<Effect>> makeAdhesionAkinci2013(const std::vector<float>& inValues, const EffectSetup& inSetup);
 Result<std::unique_ptr<Effect>> makeSteamStam1999(const std::vector<float>& inValues, const EffectSetup& inSetup);
 
 }  // namespace sph

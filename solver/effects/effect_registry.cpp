@@ -26,6 +26,16 @@ const std::vector<EffectInfo>& effectRegistry() {
        "XSPH velocity smoothing, Monaghan 1989: v_i += c sum_j (m_j/rho_j) (v_j - v_i) W_ij",
        {{"c", 0.05f, 0.0f, 1.0f, "smoothing strength (0 = off, 0.01..0.1 typical)"}},
        &makeXsph},
+      {"surface_tension",
+       "Surface tension, Akinci, Akinci & Teschner 2013: cohesion plus curvature between fluid particles, "
+       "scaled to the coefficient sigma",
+       {{"sigma", 0.065f, 0.0f, 10.0f, "surface tension [N/m] (tea at 80 C: 0.065; water at 20 C: 0.073)"}},
+       &makeSurfaceTensionAkinci2013},
+      {"adhesion",
+       "Wetting, Akinci et al. 2013: each solid pulls the fluid near it by its collider's `adhesion`. "
+       "Needs surface_tension first",
+       {},
+       &makeAdhesionAkinci2013},
       {"heat",
        "Temperature carried by the fluid: conduction (Cleary & Monaghan 1999), convection and evaporation to "
        "the room's air at the free surface, exchange with solids that have a heat capacity",

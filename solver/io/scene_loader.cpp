@@ -241,7 +241,8 @@ void readBlocks(Reader& ioR, const Json& inJ, float inSpacing, std::vector<Block
     ioR.vec3(inJ[k], "min", p, b.min, true);
     ioR.vec3(inJ[k], "max", p, b.max, true);
     ioR.vec3(inJ[k], "velocity", p, b.velocity, false, 1e3);
-    b.cylinder = ioR.choice(inJ[k], "shape", p, {"box", "cylinder"}, false) == 1;
+    const int shape = ioR.choice(inJ[k], "shape", p, {"box", "cylinder", "ellipsoid"}, false);
+    if (shape > 0) b.shape = static_cast<BlockShape>(shape);
     ioR.boolean(inJ[k], "clear_of_walls", p, b.clearOfWalls);
     ioR.number(inJ[k], "temperature", p, b.temperature, kMinTemperature, kMaxTemperature, false, kTemperatureHint);
     const Vec3 e = b.max - b.min;
@@ -336,18 +337,18 @@ void readColliders(Reader& ioR, const Json& inJ, float inSpacing, const std::str
     c.type = static_cast<ColliderType>(t);
     switch (c.type) {
       case ColliderType::Plane:
-        ioR.object(j, p, {"type", "point", "normal", "restitution", "friction", "temperature", "heat_capacity", "conductivity"});
+        ioR.object(j, p, {"type", "point", "normal", "restitution", "friction", "temperature", "heat_capacity", "conductivity", "adhesion"});
         ioR.vec3(j, "point", p, c.point, true);
         ioR.vec3(j, "normal", p, c.normal, true);
         if (length(c.normal) < 1e-6f) ioR.error(p + "/normal", "must not be the zero vector");
         break;
       case ColliderType::Sphere:
-        ioR.object(j, p, {"type", "center", "radius", "restitution", "friction", "temperature", "heat_capacity", "conductivity"});
+        ioR.object(j, p, {"type", "center", "radius", "restitution", "friction", "temperature", "heat_capacity", "conductivity", "adhesion"});
         ioR.vec3(j, "center", p, c.center, true);
         ioR.number(j, "radius", p, c.radius, 1e-4, 1e4, true);
         break;
       case ColliderType::OpenBox:
-        ioR.object(j, p, {"type", "min", "max", "thickness", "restitution", "friction", "temperature", "heat_capacity", "conductivity"});
+        ioR.object(j, p, {"type", "min", "max", "thickness", "restitution", "friction", "temperature", "heat_capacity", "conductivity", "adhesion"});
         ioR.vec3(j, "min", p, c.min, true);
         ioR.vec3(j, "max", p, c.max, true);
         c.thickness = 2.0f * inSpacing;
@@ -358,7 +359,7 @@ void readColliders(Reader& ioR, const Json& inJ, float inSpacing, const std::str
         break;
       case ColliderType::Mesh:
         ioR.object(j, p, {"type", "file", "scale", "position", "rotation_axis", "rotation_degrees", "thickness",
-                          "restitution", "friction", "motion", "temperature", "heat_capacity", "conductivity"});
+                          "restitution", "friction", "motion", "temperature", "heat_capacity", "conductivity", "adhesion"});
         if (j.contains("motion")) readMotion(ioR, j["motion"], p + "/motion", c.motion);
         ioR.string(j, "file", p, c.file);
         if (c.file.empty()) {
@@ -382,6 +383,8 @@ void readColliders(Reader& ioR, const Json& inJ, float inSpacing, const std::str
     ioR.number(j, "heat_capacity", p, c.heatCapacity, 0.0, 1e9, false,
                "J/K of the whole solid (a 150 g porcelain cup: about 160); 0 = insulating");
     ioR.number(j, "conductivity", p, c.conductivity, 1e-3, 1e4, false, "W/(m K) (glazed porcelain about 1.5)");
+    ioR.number(j, "adhesion", p, c.adhesion, 0.0, 10.0, false,
+               "the wall's pull relative to the fluid's cohesion (0 non-wetting, 2.5 glazed porcelain: about 40 degrees)");
     outC.push_back(c);
   }
 }

@@ -47,11 +47,18 @@ struct SolverDesc {
                                         ///< (16 bytes per pair); false walks the cells every iteration
 };
 
+/// Which lattice points of its box a block keeps.
+enum class BlockShape : uint8_t {
+  Box,        ///< all of them
+  Cylinder,   ///< those inside the upright (elliptic) cylinder inscribed in the box
+  Ellipsoid,  ///< those inside the ellipsoid inscribed in the box (a drop, when the box is a cube)
+};
+
 /// A box of fluid particles on a lattice.
 struct BlockDesc {
   Vec3 min, max;              ///< corners [m]; particles at min + (i + 1/2) s
   Vec3 velocity;              ///< initial velocity [m/s]
-  bool cylinder = false;      ///< only the upright (elliptic) cylinder inscribed in the box
+  BlockShape shape = BlockShape::Box;
   bool clearOfWalls = false;  ///< skip lattice points closer than s/2 to a collider (or inside one)
   float temperature = 20.0f;  ///< [deg C] the fluid's starting temperature (read by the heat effect)
 };
@@ -102,6 +109,9 @@ struct ColliderDesc {
   float temperature = 20.0f;   ///< [deg C] at the start
   float heatCapacity = 0.0f;   ///< [J/K] of the whole solid; 0 = insulating (no exchange)
   float conductivity = 1.5f;   ///< [W/(m K)] of its surface layer (glazed porcelain about 1.5)
+  /// Wetting (read by the adhesion effect): the wall's pull on the fluid relative to the fluid's own
+  /// cohesion; 0 = non-wetting (drops bead), 2.5 = glazed porcelain (scenes/FORMAT.md has the angles).
+  float adhesion = 2.5f;
 };
 
 /// One named effect with its parameters (validated against the registry's table).

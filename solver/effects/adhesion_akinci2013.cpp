@@ -1,0 +1,134 @@
+// Adhesion to solids (Akinci, Akinci & Teschner 2013, eq. 6-7): each wall pulls the fluid near it with
+// their adhesion kernel A, which is purely attractive and acts between h/2 and h,
+//
+//   a_i = -beta_A sum_k Psi_k A(|x_ik|) x_ik / |x_ik|,   A(r) = 0.007 / h^3.25 (-4 r^2 / h + 6 r - 2 h)^(1/4).
+//
+// teapour's walls are distance fields, not boundary particles: as in the density's wall term (Akinci et
+// al. 2012 integrated analytically), the boundary particles' sum becomes an integral over the solid
+// half-space behind each wall piece at distance d along its normal n, with Psi = rho0 dV:
+//
+//   a_i = -beta_A rho0 G(d) n,   G(d) = pi int_max(h/2, d)^h A(r) r^2 (1 - d^2 / r^2) dr,
+//
+// tabulated once. beta_A is each collider's `adhesion` beta times gamma, the surface tension's (which must
+// come first), times the ratio that makes beta = 1 a wall that pulls fluid at the rest distance s / 2 as
+// hard as fluid in its place would by cohesion (the same half-space integral over C): 0 leaves the wall non-wetting (the fluid's own cohesion pulls it off, so
+// drops bead), larger values wet it (measured contact angles in scenes/FORMAT.md, tests in
+// tests/surface_tension_test.cpp). The fluid sees each piece the density term sees (an open box's five
+// faces, a shell's nearer side), so the pull follows the same geometry that holds the fluid up.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "colliders/collider.h"
+#include "effects/surface_tension_akinci2013.h"
+
+namespace sph {
+namespace {
+
+/// pi int_max(lo, d)^h f(r) r^2 (1 - d^2 / r^2) dr: the pull of a solid half-space at distance d through
+/// a radial kernel f that acts from lo to h.
+template <class Fn>
+double halfSpacePull(double inD, double inLo, double inH, const Fn& inF) {
+  const double lo = std::max(inLo, inD);
+  constexpr int kSteps = 400;
+  double sum = 0.0;
+  for (int k = 0; k < kSteps; ++k) {
+    const double r = lo + (inH - lo) * (k + 0.5) / kSteps;
+    sum += inF(r) * r * r * (1.0 - inD * inD / (r * r)) * (inH - lo) / kSteps;
+  }
+  return std::numbers::pi * sum;
+}
+
+/// Akinci's adhesion kernel A(r).
+double adhesionKernel(double inR, double inH) {
+  const double inner = -4.0 * inR * inR / inH + 6.0 * inR - 2.0 * inH;
+  return inR > 0.5 * inH && inR <= inH && inner > 0.0 ? 0.007 / std::pow(inH, 3.25) * std::pow(inner, 0.25) : 0.0;
+}
+
+/// Akinci's cohesion kernel C(r) (surface_tension_akinci2013.cpp).
+double cohesionKernel(double inR, double inH) {
+  const double q = inR / inH, b = (1.0 - q) * (1.0 - q) * (1.0 - q) * q * q * q;
+  return 32.0 / (std::numbers::pi * inH * inH * inH) * (q > 0.5 ? b : 2.0 * b - 1.0 / 64.0);
+}
+
+/// G(d) on [0, h] (dimensionless: A ~ 1 / h^3).
+class AdhesionTable {
+ public:
+  explicit AdhesionTable(float inH) : m_h(inH) {
+    const double h = inH;
+    m_g.resize(kSamples + 1);
+    for (int s = 0; s <= kSamples; ++s) {
+      m_g[s] = static_cast<float>(halfSpacePull(h * s / kSamples, 0.5 * h, h, [&](double inR) { return adhesionKernel(inR, h); }));
+    }
+  }
+  float at(float inD) const {
+    const float t = std::clamp(inD / m_h, 0.0f, 1.0f) * kSamples;
+    const int k = std::min(static_cast<int>(t), kSamples - 1);
+    const float f = t - k;
+    return m_g[k] + f * (m_g[k + 1] - m_g[k]);
+  }
+
+ private:
+  static constexpr int kSamples = 256;
+  float m_h;
+  std::vector<float> m_g;
+};
+
+class AdhesionAkinci2013 final : public Effect {
+ public:
+  AdhesionAkinci2013(const SurfaceTensionAkinci2013& inTension, const EffectSetup& inSetup)
+      : m_table(inSetup.h), m_store(inSetup.store) {
+    // beta = 1: at the rest distance s / 2 the wall pulls as hard as fluid in its place would by cohesion.
+    const double h = inSetup.h, d = 0.5 * inSetup.scene.fluid.spacing;
+    const double fluidPull = halfSpacePull(d, 0.0, h, [&](double inR) { return cohesionKernel(inR, h); });
+    const float scale = static_cast<float>(inTension.gamma() * inSetup.scene.fluid.restDensity * fluidPull / m_table.at(float(d)));
+    for (const ColliderDesc& c : inSetup.scene.colliders) m_pull.push_back(scale * c.adhesion);
+  }
+  const char* type() const override { return "adhesion"; }
+  EffectStage stage() const override { return EffectStage::Forces; }
+
+  void apply(const EffectContext& inCtx) override {
+    const FluidView& v = inCtx.view;
+    const auto clearanceCol = m_store.findColumn("wall_clearance");
+    if (!clearanceCol || v.n == 0) return;
+    const float* clearance = m_store.floats(*clearanceCol);
+    const float h = inCtx.h;
+    inCtx.pool.parallelFor(v.n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+      for (uint32_t i = inBegin; i < inEnd; ++i) {
+        // The density pass wrote each particle's distance to the nearest solid: most are far from all.
+        if (!(clearance[i] < h)) continue;
+        Vec3 a{0, 0, 0};
+        for (std::size_t b = 0; b < inCtx.prims.size() && b < m_pull.size(); ++b) {
+          if (m_pull[b] <= 0.0f) continue;
+          float d[5];
+          Vec3 n[5];
+          const int count = inCtx.prims[b].walls(v.x[i], v.y[i], v.z[i], h, d, n);
+          for (int k = 0; k < count; ++k)
+            if (d[k] < h) a = a - n[k] * (m_pull[b] * m_table.at(std::max(d[k], 0.0f)));
+        }
+        v.ax[i] += a.x;
+        v.ay[i] += a.y;
+        v.az[i] += a.z;
+      }
+    });
+  }
+
+ private:
+  AdhesionTable m_table;
+  ParticleStore& m_store;
+  std::vector<float> m_pull;  ///< per collider: beta gamma rho0 [m / s^2 per unit G]
+};
+
+}  // namespace
+
+Result<std::unique_ptr<Effect>> makeAdhesionAkinci2013(const std::vector<float>&, const EffectSetup& inSetup) {
+  const SurfaceTensionAkinci2013* tension = nullptr;
+  for (const auto& e : inSetup.earlier)
+    if (std::string_view(e->type()) == "surface_tension") tension = static_cast<const SurfaceTensionAkinci2013*>(e.get());
+  if (tension == nullptr)
+    return Errors{"adhesion needs the surface_tension effect listed before it in /effects (the wall's pull is "
+                  "measured against the fluid's own cohesion): add {\"type\": \"surface_tension\"} ahead of it"};
+  return std::unique_ptr<Effect>(std::make_unique<AdhesionAkinci2013>(*tension, inSetup));
+}
+
+}  // namespace sph

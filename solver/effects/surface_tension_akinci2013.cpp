@@ -1,0 +1,109 @@
+// Surface tension of Akinci, Akinci & Teschner 2013 (see surface_tension_akinci2013.h): one neighbour walk
+// for the normals, one for the forces.
+#include "effects/surface_tension_akinci2013.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "grid/cell_gather.h"
+
+namespace sph {
+
+SurfaceTensionAkinci2013::SurfaceTensionAkinci2013(float inSigma, const EffectSetup& inSetup)
+    : m_sigma(inSigma),
+      m_rho0(inSetup.scene.fluid.restDensity),
+      m_spacing(inSetup.scene.fluid.spacing),
+      m_store(inSetup.store) {
+  m_gamma = inSigma / (kLambda * m_rho0 * m_rho0 * inSetup.h * inSetup.h);
+  m_n[0] = m_store.addColumn("st_nx", ColumnKind::Float, Persistence::Scratch);
+  m_n[1] = m_store.addColumn("st_ny", ColumnKind::Float, Persistence::Scratch);
+  m_n[2] = m_store.addColumn("st_nz", ColumnKind::Float, Persistence::Scratch);
+}
+
+float SurfaceTensionAkinci2013::maxTimeStep(float) const {
+  // Brackbill et al. 1992 eq. (61): the capillary wave of the shortest resolved length, s.
+  if (m_sigma <= 0.0f) return 1e30f;
+  return std::sqrt(m_rho0 * m_spacing * m_spacing * m_spacing / (2.0f * std::numbers::pi_v<float> * m_sigma));
+}
+
+void SurfaceTensionAkinci2013::apply(const EffectContext& inCtx) {
+  if (m_sigma <= 0.0f || inCtx.view.n == 0) return;
+  withKernel(inCtx.kernel, inCtx.h, [&](const auto& inK) { normals(inCtx, inK); });
+  forces(inCtx);
+}
+
+template <class K>
+void SurfaceTensionAkinci2013::normals(const EffectContext& inCtx, const K& inK) {
+  using F = simd::FloatW;
+  const FluidView& v = inCtx.view;
+  float* nx = m_store.floats(m_n[0]);
+  float* ny = m_store.floats(m_n[1]);
+  float* nz = m_store.floats(m_n[2]);
+  const float h = inCtx.h;
+  // n_i = h sum_j V_j grad W_ij (Akinci 2013 eq. 5): zero inside, about 1 / 2 at a flat free surface,
+  // pointing into the fluid.
+  inCtx.pool.parallelFor(v.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    CellGather<F, 1> gather(inCtx.neighbours.grid, v.x, v.y, v.z, {v.vol});
+    for (uint32_t i = inBegin; i < inEnd;) {
+      const uint32_t groupEnd = gather.gather(i, inEnd);
+      for (; i < groupEnd; ++i) {
+        F gx(0.0f), gy(0.0f), gz(0.0f);
+        gather.forEachChunk(v.x[i], v.y[i], v.z[i], [&](uint32_t inJ, auto inMask, F inDx, F inDy, F inDz, F inR2) {
+          const F g = simd::select(inMask, simd::load<F>(gather.col(0) + inJ) * inK.gradScale(simd::sqrt(inR2)), F(0.0f));
+          gx = simd::fma(g, inDx, gx);
+          gy = simd::fma(g, inDy, gy);
+          gz = simd::fma(g, inDz, gz);
+        });
+        nx[i] = h * simd::reduceAdd(gx);
+        ny[i] = h * simd::reduceAdd(gy);
+        nz[i] = h * simd::reduceAdd(gz);
+      }
+    }
+  });
+}
+
+void SurfaceTensionAkinci2013::forces(const EffectContext& inCtx) {
+  using F = simd::FloatW;
+  const FluidView& v = inCtx.view;
+  const float* nx = m_store.floats(m_n[0]);
+  const float* ny = m_store.floats(m_n[1]);
+  const float* nz = m_store.floats(m_n[2]);
+  const float h = inCtx.h, invH = 1.0f / h;
+  // Akinci 2013 eq. (2) in q = r / h: C = 32 / (pi h^3) { (1-q)^3 q^3 for q > 1/2; 2 (1-q)^3 q^3 - 1/64 }.
+  const float cScale = 32.0f / (std::numbers::pi_v<float> * h * h * h);
+  const float gamma = m_gamma, twoRho0 = 2.0f * m_rho0, tiny2 = 1e-12f * h * h;
+  inCtx.pool.parallelFor(v.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    CellGather<F, 5> gather(inCtx.neighbours.grid, v.x, v.y, v.z, {v.m, v.rho, nx, ny, nz});
+    for (uint32_t i = inBegin; i < inEnd;) {
+      const uint32_t groupEnd = gather.gather(i, inEnd);
+      for (; i < groupEnd; ++i) {
+        const F rhoi(v.rho[i]), nxi(nx[i]), nyi(ny[i]), nzi(nz[i]);
+        F ax(0.0f), ay(0.0f), az(0.0f);
+        gather.forEachChunk(v.x[i], v.y[i], v.z[i], [&](uint32_t inJ, auto inMask, F inDx, F inDy, F inDz, F inR2) {
+          const auto pair = inMask & (inR2 > F(tiny2));
+          const F r = simd::sqrt(simd::max(inR2, F(tiny2)));
+          const F q = r * F(invH);
+          const F a = F(1.0f) - q;
+          const F b = a * a * a * q * q * q;
+          const F c = F(cScale) * simd::select(q > F(0.5f), b, F(2.0f) * b - F(1.0f / 64.0f));
+          const F k = F(twoRho0) / (rhoi + simd::load<F>(gather.col(1) + inJ));
+          // Cohesion along x_ij / r, and the curvature term (n_i - n_j); the self pair adds neither.
+          const F coh = simd::select(pair, k * simd::load<F>(gather.col(0) + inJ) * c / r, F(0.0f));
+          const F kc = simd::select(pair, k, F(0.0f));
+          ax = simd::fma(coh, inDx, simd::fma(kc, nxi - simd::load<F>(gather.col(2) + inJ), ax));
+          ay = simd::fma(coh, inDy, simd::fma(kc, nyi - simd::load<F>(gather.col(3) + inJ), ay));
+          az = simd::fma(coh, inDz, simd::fma(kc, nzi - simd::load<F>(gather.col(4) + inJ), az));
+        });
+        v.ax[i] -= gamma * simd::reduceAdd(ax);
+        v.ay[i] -= gamma * simd::reduceAdd(ay);
+        v.az[i] -= gamma * simd::reduceAdd(az);
+      }
+    }
+  });
+}
+
+Result<std::unique_ptr<Effect>> makeSurfaceTensionAkinci2013(const std::vector<float>& inValues, const EffectSetup& inSetup) {
+  return std::unique_ptr<Effect>(std::make_unique<SurfaceTensionAkinci2013>(inValues.at(0), inSetup));
+}
+
+}  // namespace sph

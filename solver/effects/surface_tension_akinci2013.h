@@ -1,0 +1,53 @@
+// Surface tension (Akinci, Akinci & Teschner 2013, "Versatile surface tension and adhesion for SPH
+// fluids", ACM TOG 32(6) 182): a cohesion force between fluid particles plus a curvature force that
+// evens out the neighbours' normals, both with the density correction K_ij = 2 rho0 / (rho_i + rho_j)
+// of their eq. (4):
+//
+//   a_i = -gamma sum_j K_ij [ m_j C(|x_ij|) x_ij / |x_ij|  +  (n_i - n_j) ],   n_i = h sum_j V_j grad W_ij
+//
+// with their cohesion spline C (eq. 2; attractive for h/2 < r < h, mildly repulsive near r = 0, so
+// particles neither cluster nor tear). Fluid neighbours only: a wall pulls through the adhesion effect.
+//
+// gamma from sigma [N/m]. Kirkwood & Buff's mechanical surface tension of a pair force f(r) in a fluid of
+// number density n, sigma = (pi / 8) n^2 int r^4 f(r) dr, gives for the cohesion term alone
+// sigma = Lambda_KB gamma rho0^2 h^2 with Lambda_KB = 4 int q^4 C~(q) dq = 0.00298 (C~: C h^3 / (32/pi)).
+// The lattice is not the uniform fluid that estimate assumes and the curvature term adds its share: the
+// factor used, kLambda = 0.0126 (4.2 Lambda_KB), is the one at which a drop of 8 particles' radius keeps
+// Rayleigh's mode-2 period omega^2 = 8 sigma / (rho R^3) (tests/surface_tension_test.cpp: 6 and 8 mm drops at
+// 0.75 and 1 mm, sigma 0.03 and 0.065, all within 4 %). The model's sigma grows with R / s: a drop of 12
+// particles' radius oscillates about 20 % faster than Rayleigh's (PROFILING.md, known limits).
+//
+// The step limit is Brackbill, Kothe & Zemach 1992's capillary-wave condition,
+// dt <= sqrt(rho s^3 / (2 pi sigma)).
+#pragma once
+
+#include "effects/effect.h"
+
+namespace sph {
+
+class SurfaceTensionAkinci2013 final : public Effect {
+ public:
+  /// sigma / (gamma rho0^2 h^2), measured (see above).
+  static constexpr float kLambda = 0.0126f;
+
+  SurfaceTensionAkinci2013(float inSigma, const EffectSetup& inSetup);
+  const char* type() const override { return "surface_tension"; }
+  EffectStage stage() const override { return EffectStage::Forces; }
+  void apply(const EffectContext& inCtx) override;
+  float maxTimeStep(float) const override;
+
+  /// Akinci's gamma [m^4 / (kg s^2)] for this scene (the adhesion effect scales its own pull by it).
+  float gamma() const { return m_gamma; }
+  float sigma() const { return m_sigma; }
+
+ private:
+  template <class K>
+  void normals(const EffectContext& inCtx, const K& inK);
+  void forces(const EffectContext& inCtx);
+
+  float m_sigma, m_gamma, m_rho0, m_spacing;
+  ParticleStore& m_store;
+  ColumnId m_n[3];
+};
+
+}  // namespace sph
