@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "grid/cell_gather.h"
+#include "passes/dfsph_passes.h"
 
 namespace sph {
 
@@ -28,8 +29,38 @@ float SurfaceTensionAkinci2013::maxTimeStep(float) const {
 
 void SurfaceTensionAkinci2013::apply(const EffectContext& inCtx) {
   if (m_sigma <= 0.0f || inCtx.view.n == 0) return;
-  withKernel(inCtx.kernel, inCtx.h, [&](const auto& inK) { normals(inCtx, inK); });
-  forces(inCtx);
+  const PairList* list = inCtx.neighbours.pairList.pairs;
+  withKernel(inCtx.kernel, inCtx.h, [&](const auto& inK) {
+    if (list && list->distances) {
+      listedNormals(inCtx, *list);
+    } else {
+      normals(inCtx, inK);
+    }
+    forces(inCtx);
+  });
+}
+
+void SurfaceTensionAkinci2013::listedNormals(const EffectContext& inCtx, const PairList& inList) {
+  // n_i = h sum_j G_ij / rho_j with the list's G_ij = m_j grad W_ij.
+  using F = simd::FloatP;
+  const FluidView& v = inCtx.view;
+  float* nx = m_store.floats(m_n[0]);
+  float* ny = m_store.floats(m_n[1]);
+  float* nz = m_store.floats(m_n[2]);
+  const float scale = inCtx.h * inList.gStep;
+  inCtx.pool.parallelFor(v.n, kListBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    const PairBlock& pairs = inList.blocks[inBegin / kPassBlock];
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      F gx(0.0f), gy(0.0f), gz(0.0f);
+      forEachPair<F>(pairs, inList.begin[i], inList.end[i], [&](const int32_t* inJ, F inGx, F inGy, F inGz) {
+        const F invRho = F(1.0f) / simd::loadLanes(v.rho, inJ, F{});
+        gx = simd::fma(inGx, invRho, gx);
+        gy = simd::fma(inGy, invRho, gy);
+        gz = simd::fma(inGz, invRho, gz);
+      });
+      nx[i] = scale * simd::reduceAdd(gx), ny[i] = scale * simd::reduceAdd(gy), nz[i] = scale * simd::reduceAdd(gz);
+    }
+  });
 }
 
 template <class K>
@@ -63,6 +94,7 @@ void SurfaceTensionAkinci2013::normals(const EffectContext& inCtx, const K& inK)
 }
 
 void SurfaceTensionAkinci2013::forces(const EffectContext& inCtx) {
+  constexpr float kInside2 = 0.08f * 0.08f;
   using F = simd::FloatW;
   const FluidView& v = inCtx.view;
   const float* nx = m_store.floats(m_n[0]);
@@ -75,6 +107,15 @@ void SurfaceTensionAkinci2013::forces(const EffectContext& inCtx) {
   inCtx.pool.parallelFor(v.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     CellGather<F, 5> gather(inCtx.neighbours.grid, v.x, v.y, v.z, {v.m, v.rho, nx, ny, nz});
     for (uint32_t i = inBegin; i < inEnd;) {
+      // Deep inside (every |n| of the group below kInside) both terms cancel to the lattice's noise: the
+      // group is skipped without gathering (in the pour, most of the tea at rest in the cup).
+      const uint32_t end = gather.groupEnd(i, inEnd);
+      bool near = false;
+      for (uint32_t k = i; k < end && !near; ++k) near = nx[k] * nx[k] + ny[k] * ny[k] + nz[k] * nz[k] > kInside2;
+      if (!near) {
+        i = end;
+        continue;
+      }
       const uint32_t groupEnd = gather.gather(i, inEnd);
       for (; i < groupEnd; ++i) {
         const F rhoi(v.rho[i]), nxi(nx[i]), nyi(ny[i]), nzi(nz[i]);

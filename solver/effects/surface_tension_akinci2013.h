@@ -35,6 +35,8 @@ class SurfaceTensionAkinci2013 final : public Effect {
   EffectStage stage() const override { return EffectStage::Forces; }
   void apply(const EffectContext& inCtx) override;
   float maxTimeStep(float) const override;
+  /// The normals' sum runs over the step's pair list where it has one (a DFSPH step), else the cells.
+  EffectNeeds needs() const override { return {.neighbourVelocities = true}; }
 
   /// Akinci's gamma [m^4 / (kg s^2)] for this scene (the adhesion effect scales its own pull by it).
   float gamma() const { return m_gamma; }
@@ -44,6 +46,8 @@ class SurfaceTensionAkinci2013 final : public Effect {
   template <class K>
   void normals(const EffectContext& inCtx, const K& inK);
   void forces(const EffectContext& inCtx);
+  /// The normals over the step's pair list (positions unchanged since the density pass built it).
+  void listedNormals(const EffectContext& inCtx, const PairList& inList);
 
   float m_sigma, m_gamma, m_rho0, m_spacing;
   ParticleStore& m_store;
