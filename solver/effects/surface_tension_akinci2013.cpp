@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "grid/cell_gather.h"
-#include "passes/dfsph_passes.h"
+#include "grid/pair_list.h"
 
 namespace sph {
 

@@ -76,6 +76,17 @@ struct ListedPairs {
 /// both threads finish together); a sub-block reads the pair block it lies in.
 inline constexpr uint32_t kListBlock = 256;
 
+/// Calls inFn(offset, gx, gy, gz) for each W-pair batch of particle i's pairs in inBlock: offset points at
+/// the batch's W neighbour offsets 4 j (runs are padded to whole batches), and G_ij is in the list's fixed-
+/// point units (the sums are linear in it, so a pass multiplies its sums by PairList::gStep once).
+template <class F, class Fn>
+inline void forEachPair(const PairBlock& inBlock, uint32_t inBegin, uint32_t inEnd, Fn&& inFn) {
+  constexpr int W = simd::Traits<F>::kWidth;
+  for (uint32_t k = inBegin; k < inEnd; k += W)
+    inFn(inBlock.j.data() + k, simd::loadFixed16(inBlock.gx.data() + k, F{}), simd::loadFixed16(inBlock.gy.data() + k, F{}),
+         simd::loadFixed16(inBlock.gz.data() + k, F{}));
+}
+
 /// Where a neighbour sum finds each particle's neighbours: always the cell grid; and, when the step holds
 /// a pair list with distances for the current positions and (v, V) records for the current velocities,
 /// that list (no candidate tests, no kernel on non-neighbours).

@@ -213,17 +213,6 @@ void dfsphDensityChange(const TaskPool& inPool, const CellGrid& inGrid, const K&
 
 static_assert(kPassBlock % kListBlock == 0, "a list sub-block lies in one pair block");
 
-/// Calls inFn(offset, gx, gy, gz) for each W-pair batch of particle i's pairs in inBlock: offset points at
-/// the batch's W neighbour offsets 4 j (runs are padded to whole batches), and G_ij is in the list's fixed-
-/// point units (the sums are linear in it, so a pass multiplies its sums by PairList::gStep once).
-template <class F, class Fn>
-inline void forEachPair(const PairBlock& inBlock, uint32_t inBegin, uint32_t inEnd, Fn&& inFn) {
-  constexpr int W = simd::Traits<F>::kWidth;
-  for (uint32_t k = inBegin; k < inEnd; k += W)
-    inFn(inBlock.j.data() + k, simd::loadFixed16(inBlock.gx.data() + k, F{}), simd::loadFixed16(inBlock.gy.data() + k, F{}),
-         simd::loadFixed16(inBlock.gz.data() + k, F{}));
-}
-
 /// dfsphDensityChange over the pairs of the last density pass (positions unchanged since); inVxyz holds
 /// each particle's velocity as a 16-byte record (x, y, z, unused), the same as vx, vy, vz. inOut as there,
 /// per list sub-block.
