@@ -444,6 +444,11 @@ void readEffects(Reader& ioR, const Json& inJ, std::vector<EffectDesc>& outE) {
     if (e.type == "steam" && std::none_of(outE.begin(), outE.end(), [](const EffectDesc& inE) { return inE.type == "heat"; }))
       ioR.error(p + "/type", "steam needs the heat effect listed before it (the tea's temperature sets what "
                              "evaporates): add {\"type\": \"heat\"} ahead of it");
+    // adhesion scales its pull by the surface tension's cohesion (World::create says so too).
+    if (e.type == "adhesion" &&
+        std::none_of(outE.begin(), outE.end(), [](const EffectDesc& inE) { return inE.type == "surface_tension"; }))
+      ioR.error(p + "/type", "adhesion needs the surface_tension effect listed before it (the wall's pull is "
+                             "measured against the fluid's own cohesion): add {\"type\": \"surface_tension\"} ahead of it");
     outE.push_back(e);
   }
 }
