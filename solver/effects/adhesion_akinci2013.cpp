@@ -20,6 +20,7 @@
 #include <numbers>
 
 #include "colliders/collider.h"
+#include "core/assert.h"
 #include "effects/surface_tension_akinci2013.h"
 
 namespace sph {
@@ -125,9 +126,7 @@ Result<std::unique_ptr<Effect>> makeAdhesionAkinci2013(const std::vector<float>&
   const SurfaceTensionAkinci2013* tension = nullptr;
   for (const auto& e : inSetup.earlier)
     if (std::string_view(e->type()) == "surface_tension") tension = static_cast<const SurfaceTensionAkinci2013*>(e.get());
-  if (tension == nullptr)
-    return Errors{"adhesion needs the surface_tension effect listed before it in /effects (the wall's pull is "
-                  "measured against the fluid's own cohesion): add {\"type\": \"surface_tension\"} ahead of it"};
+  SPH_ASSERT(tension != nullptr);  // createEffect checked the registry's `after`
   return std::unique_ptr<Effect>(std::make_unique<AdhesionAkinci2013>(*tension, inSetup));
 }
 

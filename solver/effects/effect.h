@@ -102,6 +102,8 @@ struct EffectInfo {
   const char* description;
   std::vector<EffectParam> params;
   Result<std::unique_ptr<Effect>> (*create)(const std::vector<float>& inValues, const EffectSetup& inSetup);
+  const char* after = nullptr;     ///< an effect that must be listed before this one (its create() reads it)
+  const char* afterWhy = nullptr;  ///< why, for the error message
 };
 
 /// Every effect teapour has, in a fixed order.
@@ -111,6 +113,9 @@ const EffectInfo* findEffect(std::string_view inType);
 /// The parameter values of an effect a scene asked for, defaults filled in, or errors naming each
 /// unknown type, unknown parameter and value out of range; inWhere prefixes them ("scene.json: /effects/1").
 Result<std::vector<float>> effectValues(const EffectDesc& inDesc, const std::string& inWhere);
+/// The error when an effect of type inType needs one listed before it that inEarlier (the types listed before
+/// it) lacks, naming the fix; empty when nothing is missing. The loader and createEffect both ask.
+std::string missingPrerequisite(std::string_view inType, const std::vector<std::string_view>& inEarlier);
 /// Creates the effect a scene asked for (effectValues' checks, then what the effect itself needs).
 Result<std::unique_ptr<Effect>> createEffect(const EffectDesc& inDesc, const EffectSetup& inSetup,
                                              const std::string& inWhere);

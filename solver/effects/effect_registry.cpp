@@ -35,7 +35,9 @@ const std::vector<EffectInfo>& effectRegistry() {
        "Wetting, Akinci et al. 2013: each solid pulls the fluid near it by its collider's `adhesion`. "
        "Needs surface_tension first",
        {},
-       &makeAdhesionAkinci2013},
+       &makeAdhesionAkinci2013,
+       "surface_tension",
+       "the wall's pull is measured against the fluid's own cohesion"},
       {"heat",
        "Temperature carried by the fluid: conduction (Cleary & Monaghan 1999), convection and evaporation to "
        "the room's air at the free surface, exchange with solids that have a heat capacity",
@@ -55,7 +57,9 @@ const std::vector<EffectInfo>& effectRegistry() {
         {"vorticity", 0.6f, 0.0f, 5.0f, "vorticity confinement epsilon (Fedkiw et al. 2001 eq. 11)"},
         {"noise", 0.02f, 0.0f, 1.0f, "curl-noise speed [m/s] for the scales the grid cannot hold (Bridson et al. 2007)"},
         {"noise_scale", 0.02f, 0.001f, 1.0f, "curl-noise length [m]"}},
-       &makeSteamStam1999},
+       &makeSteamStam1999,
+       "heat",
+       "the tea's temperature sets what evaporates"},
   };
   return kRegistry;
 }
@@ -100,10 +104,23 @@ Result<std::vector<float>> effectValues(const EffectDesc& inDesc, const std::str
   return values;
 }
 
+std::string missingPrerequisite(std::string_view inType, const std::vector<std::string_view>& inEarlier) {
+  const EffectInfo* info = findEffect(inType);
+  if (info == nullptr || info->after == nullptr) return {};
+  for (std::string_view t : inEarlier)
+    if (t == info->after) return {};
+  return std::string(inType) + " needs the " + info->after + " effect listed before it (" + info->afterWhy +
+         "): add {\"type\": \"" + info->after + "\"} ahead of it";
+}
+
 Result<std::unique_ptr<Effect>> createEffect(const EffectDesc& inDesc, const EffectSetup& inSetup,
                                              const std::string& inWhere) {
   auto values = effectValues(inDesc, inWhere);
   if (!values) return values.errors();
+  std::vector<std::string_view> earlier;
+  for (const auto& e : inSetup.earlier) earlier.push_back(e->type());
+  if (const std::string missing = missingPrerequisite(inDesc.type, earlier); !missing.empty())
+    return Errors{inWhere + "/type: " + missing};
   auto made = findEffect(inDesc.type)->create(values.value(), inSetup);
   if (!made) {
     Errors errors;

@@ -24,6 +24,7 @@
 #include <cmath>
 
 #include "colliders/collider.h"
+#include "core/assert.h"
 #include "effects/air_grid.h"
 #include "effects/effect.h"
 #include "effects/heat_cleary1999.h"
@@ -285,9 +286,7 @@ Result<std::unique_ptr<Effect>> makeSteamStam1999(const std::vector<float>& inVa
   HeatCleary1999* heat = nullptr;
   for (const auto& e : inSetup.earlier)
     if (std::string_view(e->type()) == "heat") heat = static_cast<HeatCleary1999*>(e.get());
-  if (heat == nullptr)
-    return Errors{"steam needs the heat effect listed before it in /effects (the tea's temperature sets what "
-                  "evaporates): add {\"type\": \"heat\"} ahead of it"};
+  SPH_ASSERT(heat != nullptr);  // createEffect checked the registry's `after`
   Vec3 lo, hi;
   regionOf(inSetup, p, lo, hi);
   if (!(hi.x > lo.x && hi.y > lo.y && hi.z > lo.z))

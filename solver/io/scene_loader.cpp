@@ -440,15 +440,10 @@ void readEffects(Reader& ioR, const Json& inJ, std::vector<EffectDesc>& outE) {
     auto values = effectValues(e, "");
     if (!values)
       for (const std::string& msg : values.errors()) ioR.error(p + msg.substr(0, msg.find(':')), msg.substr(msg.find(':') + 2));
-    // steam takes over heat's exchange with the air: heat must come first (World::create says so too).
-    if (e.type == "steam" && std::none_of(outE.begin(), outE.end(), [](const EffectDesc& inE) { return inE.type == "heat"; }))
-      ioR.error(p + "/type", "steam needs the heat effect listed before it (the tea's temperature sets what "
-                             "evaporates): add {\"type\": \"heat\"} ahead of it");
-    // adhesion scales its pull by the surface tension's cohesion (World::create says so too).
-    if (e.type == "adhesion" &&
-        std::none_of(outE.begin(), outE.end(), [](const EffectDesc& inE) { return inE.type == "surface_tension"; }))
-      ioR.error(p + "/type", "adhesion needs the surface_tension effect listed before it (the wall's pull is "
-                             "measured against the fluid's own cohesion): add {\"type\": \"surface_tension\"} ahead of it");
+    // An effect built on another (steam on heat, adhesion on surface tension) needs it listed first.
+    std::vector<std::string_view> earlier;
+    for (const EffectDesc& d : outE) earlier.push_back(d.type);
+    if (const std::string missing = missingPrerequisite(e.type, earlier); !missing.empty()) ioR.error(p + "/type", missing);
     outE.push_back(e);
   }
 }
