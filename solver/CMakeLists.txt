@@ -14,7 +14,6 @@ add_library(sph_solver STATIC
   effects/effect_registry.cpp
   effects/viscosity_muller2003.cpp
   effects/xsph.cpp
-  effects/free_surface.cpp
   effects/surface_tension_akinci2013.cpp
   effects/adhesion_akinci2013.cpp
   effects/heat_cleary1999.cpp

@@ -46,10 +46,10 @@ double adhesionKernel(double inR, double inH) {
   return inR > 0.5 * inH && inR <= inH && inner > 0.0 ? 0.007 / std::pow(inH, 3.25) * std::pow(inner, 0.25) : 0.0;
 }
 
-/// Akinci's cohesion kernel C(r) (surface_tension_akinci2013.cpp).
+/// Akinci's cohesion kernel C(r), as the surface tension sums it.
 double cohesionKernel(double inR, double inH) {
-  const double q = inR / inH, b = (1.0 - q) * (1.0 - q) * (1.0 - q) * q * q * q;
-  return 32.0 / (std::numbers::pi * inH * inH * inH) * (q > 0.5 ? b : 2.0 * b - 1.0 / 64.0);
+  const float shape = SurfaceTensionAkinci2013::cohesionShape(simd::Float1(static_cast<float>(inR / inH))).v;
+  return 32.0 / (std::numbers::pi * inH * inH * inH) * shape;
 }
 
 /// G(d) on [0, h] (dimensionless: A ~ 1 / h^3).

@@ -31,7 +31,8 @@ void SurfaceTensionAkinci2013::apply(const EffectContext& inCtx) {
   if (m_sigma <= 0.0f || inCtx.view.n == 0) return;
   const PairList* list = inCtx.neighbours.pairList.pairs;
   withKernel(inCtx.kernel, inCtx.h, [&](const auto& inK) {
-    if (list && list->distances) {
+    // The normals over the step's pair list where it has one (a DFSPH step), else over the cells.
+    if (list) {
       listedNormals(inCtx, *list);
     } else {
       normals(inCtx, inK);
@@ -101,7 +102,7 @@ void SurfaceTensionAkinci2013::forces(const EffectContext& inCtx) {
   const float* ny = m_store.floats(m_n[1]);
   const float* nz = m_store.floats(m_n[2]);
   const float h = inCtx.h, invH = 1.0f / h;
-  // Akinci 2013 eq. (2) in q = r / h: C = 32 / (pi h^3) { (1-q)^3 q^3 for q > 1/2; 2 (1-q)^3 q^3 - 1/64 }.
+  // Akinci 2013 eq. (2): C = 32 / (pi h^3) cohesionShape(r / h).
   const float cScale = 32.0f / (std::numbers::pi_v<float> * h * h * h);
   const float gamma = m_gamma, twoRho0 = 2.0f * m_rho0, tiny2 = 1e-12f * h * h;
   inCtx.pool.parallelFor(v.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
@@ -123,10 +124,7 @@ void SurfaceTensionAkinci2013::forces(const EffectContext& inCtx) {
         gather.forEachChunk(v.x[i], v.y[i], v.z[i], [&](uint32_t inJ, auto inMask, F inDx, F inDy, F inDz, F inR2) {
           const auto pair = inMask & (inR2 > F(tiny2));
           const F r = simd::sqrt(simd::max(inR2, F(tiny2)));
-          const F q = r * F(invH);
-          const F a = F(1.0f) - q;
-          const F b = a * a * a * q * q * q;
-          const F c = F(cScale) * simd::select(q > F(0.5f), b, F(2.0f) * b - F(1.0f / 64.0f));
+          const F c = F(cScale) * cohesionShape(r * F(invH));
           const F k = F(twoRho0) / (rhoi + simd::load<F>(gather.col(1) + inJ));
           // Cohesion along x_ij / r, and the curvature term (n_i - n_j); the self pair adds neither.
           const F coh = simd::select(pair, k * simd::load<F>(gather.col(0) + inJ) * c / r, F(0.0f));

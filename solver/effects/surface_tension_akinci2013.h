@@ -23,6 +23,7 @@
 #pragma once
 
 #include "effects/effect.h"
+#include "simd/wide.h"
 
 namespace sph {
 
@@ -36,8 +37,15 @@ class SurfaceTensionAkinci2013 final : public Effect {
   EffectStage stage() const override { return EffectStage::Forces; }
   void apply(const EffectContext& inCtx) override;
   float maxTimeStep(float) const override;
-  /// The normals' sum runs over the step's pair list where it has one (a DFSPH step), else the cells.
-  EffectNeeds needs() const override { return {.neighbourVelocities = true}; }
+
+  /// Akinci 2013 eq. (2) in q = r / h without its factor 32 / (pi h^3): (1-q)^3 q^3 for q > 1/2, else
+  /// 2 (1-q)^3 q^3 - 1/64 (attractive from h/2 to h, mildly repulsive near 0).
+  template <class F>
+  static F cohesionShape(F inQ) {
+    const F a = F(1.0f) - inQ;
+    const F b = a * a * a * inQ * inQ * inQ;
+    return simd::select(inQ > F(0.5f), b, F(2.0f) * b - F(1.0f / 64.0f));
+  }
 
   /// Akinci's gamma [m^4 / (kg s^2)] for this scene (the adhesion effect scales its own pull by it).
   float gamma() const { return m_gamma; }
