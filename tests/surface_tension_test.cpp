@@ -82,8 +82,8 @@ double surfaceArea(const World& inW, float inSpacing) {
   return area;
 }
 
-/// A weightless drop: DFSPH, a little viscosity for the particle-scale noise (its damping of mode 2,
-/// 5 nu / R^2, is 1-2 % per period here), surface tension sigma.
+/// A weightless drop: DFSPH, a little viscosity for the particle-scale noise (it damps mode 2 at 5 nu / R^2,
+/// 2.3 / s for an 8 mm drop, which shortens omega by under 0.5 %), surface tension sigma.
 SceneDesc weightless(Vec3 inLo, Vec3 inHi, float inSpacing, float inSigma, BlockShape inShape) {
   SceneDesc s = test::blockScene(inLo, inHi, inSpacing);
   s.blocks[0].shape = inShape;

@@ -15,8 +15,8 @@
 // factor used, kLambda = 0.0126 (4.2 Lambda_KB), is the one at which a drop of 8 particles' radius keeps
 // Rayleigh's mode-2 period omega^2 = 8 sigma / (rho R^3) (tests/surface_tension_test.cpp: 6 and 8 mm drops at
 // 0.75 and 1 mm, sigma 0.03 and 0.065, within 9 %; the measure itself moves by some 5 % with the
-// particles' noise). The model's sigma grows with R / s: a drop of 12
-// particles' radius oscillates about 20 % faster than Rayleigh's (PROFILING.md, known limits).
+// particles' noise). The model's sigma grows with R / s: a drop of 12 particles' radius has a period
+// about 16 % shorter (PROFILING.md, known limits).
 //
 // The step limit is Brackbill, Kothe & Zemach 1992's capillary-wave condition,
 // dt <= sqrt(rho s^3 / (2 pi sigma)).
