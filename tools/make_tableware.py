@@ -12,6 +12,10 @@ teapot.stl  Newell's teapot (teapot.bpt, 32 bicubic Bezier patches) tessellated 
 teapot_open.stl  the same pot at twice the density with the body opened into the spout (the body's
             triangles inside the spout and the spout's inside the body cut), for the filled pot that
             pours by tilting alone.
+teapot_capped.stl  the same pot at twice the density with the spout closed across its channel at 60 % of
+            its length (a fan across the ring there): what stands behind the cap is the pot, so an
+            emitter just downstream of it feeds the spout's upper part as the tea in the pot would
+            (scenes/teapot_effect.json).
 teacup.stl  a cup for ~200 ml as one closed surface of revolution (outer wall, rounded rim, inner wall,
             inner floor, foot ring) with a wall of 3 mm, plus a closed ring handle (a separate closed
             component). Watertight: every edge is shared by exactly two triangles.
@@ -173,7 +177,16 @@ def dist2(a, b):
     return (a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 + (a[2] - b[2]) ** 2
 
 
-def teapot(bpt, steps, litres, open_spout=False):
+def spout_cap(patches, weld, steps, u):
+    """A fan across the spout's ring at parameter u (a multiple of 1 / steps, so it shares the ring's
+    welded vertices): the two spout patches each give half the ring."""
+    ring = [weld.add(eval_patch(patches[k], u, j / steps)) for k in SPOUT_PATCHES for j in range(steps + 1)]
+    pts = [weld.verts[k] for k in ring]
+    centre = weld.add(tuple(sum(q[c] for q in pts) / len(pts) for c in range(3)))
+    return [(centre, a, b) for a, b in zip(ring, ring[1:] + ring[:1]) if len({centre, a, b}) == 3]
+
+
+def teapot(bpt, steps, litres, open_spout=False, cap_at=None, scale=None):
     patches = read_bpt(bpt)
     weld = Welder(1e-5)
     per_patch = []
@@ -187,6 +200,8 @@ def teapot(bpt, steps, litres, open_spout=False):
                     if len(set(t)) == 3:  # collapsed rows (knob, bottom centre) give zero-area triangles
                         tris.append(t)
         per_patch.append(tris)
+    if cap_at is not None:
+        per_patch.append(spout_cap(patches, weld, steps, round(cap_at * steps) / steps))
     verts = weld.verts
     all_tris = [t for tris in per_patch for t in tris]
     # Outward by ray parity: a ray from just outside a patch's triangles along their normal crosses the
@@ -220,7 +235,8 @@ def teapot(bpt, steps, litres, open_spout=False):
         r = max((math.hypot(x, y) for x, y, vz in verts if abs(vz - z) < zs / 40 and abs(y) > 0.5 * math.hypot(x, y)),
                 default=0.0)
         vol += math.pi * r * r * zs / nslab
-    scale = (litres * 1e-3 / vol) ** (1.0 / 3.0)
+    if scale is None:
+        scale = (litres * 1e-3 / vol) ** (1.0 / 3.0)
     verts = [(x * scale, y * scale, z * scale) for x, y, z in verts]
     return verts, oriented, scale
 
@@ -336,6 +352,7 @@ def main():
         raise SystemExit(f"make_tableware: {args.bpt} not found; pass --bpt PATH to Newell's teapot.bpt")
     os.makedirs(args.out, exist_ok=True)
     v, t, scale = teapot(args.bpt, args.steps, args.litres)
+    plain_scale = scale
     write_stl(os.path.join(args.out, "teapot.stl"), v, t, f"teapour teapot {args.litres} l, Newell x{scale:.5f}")
     print(f"teapot.stl: {len(t)} triangles, {len(v)} vertices, scale {scale:.5f} m per Newell unit, "
           f"height {max(p[2] for p in v):.3f} m, spout opening near x = {3.0 * scale:.3f} m, z = {2.4 * 1.3 * scale:.3f} m")
@@ -344,6 +361,12 @@ def main():
     write_stl(os.path.join(args.out, "teapot_open.stl"), v, t,
               f"teapour teapot {args.litres} l, spout open, Newell x{scale:.5f}")
     print(f"teapot_open.stl: {len(t)} triangles, {len(v)} vertices")
+    # The teapot-effect scene's pot: finer, the spout capped at 60 % of its length, at teapot.stl's scale
+    # (the finer body's volume estimate differs by 5 %), so that the two scenes pour from the same pot.
+    v, t, _ = teapot(args.bpt, 2 * args.steps, args.litres, cap_at=0.6, scale=plain_scale)
+    write_stl(os.path.join(args.out, "teapot_capped.stl"), v, t,
+              f"teapour teapot {args.litres} l, spout capped, Newell x{plain_scale:.5f}")
+    print(f"teapot_capped.stl: {len(t)} triangles, {len(v)} vertices")
     v, t, vol = teacup()
     write_stl(os.path.join(args.out, "teacup.stl"), v, t, "teapour teacup")
     print(f"teacup.stl: {len(t)} triangles, inside volume to the rim {vol * 1e6:.0f} ml")
