@@ -79,9 +79,15 @@ void World::Impl::sortByCell() {
   m_store.permute(m_pool, m_grid.permutation());
 }
 
+WallSet World::Impl::wallSet() {
+  WallSet w{&m_prims, &m_wallTable, m_scene.fluid.restDensity, m_h, m_store.floats(m_clearance)};
+  if (m_nearSolids) w.nearSolids = m_store.uints(*m_nearSolids);
+  return w;
+}
+
 void World::Impl::computeDensityPass() {
   const FluidView v = view();
-  const WallSet walls{&m_prims, &m_wallTable, m_scene.fluid.restDensity, m_h, m_store.floats(m_clearance)};
+  const WallSet walls = wallSet();
   withKernel(m_scene.fluid.kernel, m_h,
              [&](const auto& inK) { computeDensity<simd::FloatW>(m_pool, m_grid, inK, walls, v); });
 }
@@ -278,7 +284,7 @@ StepStatus World::Impl::stepDfsph(float inMaxDt, StageTimer& ioTimer) {
   ioTimer.lap(t.sort);
   // 3. Density and the DFSPH factor of the positions the last step reached.
   const FluidView v = view();
-  const WallSet walls{&m_prims, &m_wallTable, m_scene.fluid.restDensity, m_h, m_store.floats(m_clearance)};
+  const WallSet walls = wallSet();
   const DfsphContext ctx{m_pool, m_grid, walls, v, m_scene.fluid.kernel};
   m_dfsph->computeDensityAndFactor(ctx, m_store);
   ioTimer.lap(t.density);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "colliders/collider.h"
@@ -53,6 +54,7 @@ class World::Impl {
   uint32_t m_nextId = 0;
   ColumnId m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz;
   ColumnId m_clearance;  ///< wall clearance at the density pass, for collide's skip (scratch, per step)
+  std::optional<ColumnId> m_nearSolids;  ///< which solids are within h, when an effect needs it (scratch)
   float m_h = 0, m_cs = 0, m_tait = 0, m_lastDt = 0;
   double m_time = 0;
   uint64_t m_steps = 0;
@@ -65,6 +67,8 @@ class World::Impl {
   FluidView view() { return makeFluidView(m_store, m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz); }
   void sortByCell();
   void computeDensityPass();
+  /// The walls as the density pass sees them, with the columns it writes.
+  WallSet wallSet();
   void computeForcesPass();
   void applyForceEffects(const NeighbourSource& inNeighbours, bool inSkipFused);
   void applyVelocityEffects(float inDt);

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <string_view>
 
 #include "effects/effect.h"
 #include "io/input_log.h"
@@ -136,8 +138,9 @@ TEST(HandPour, AnEffectSwitchedOffRunsNothingUntilSwitchedOn) {
   auto s = loadScene(std::string(SPH_SCENES_DIR) + "/pour.json");
   ASSERT_TRUE(s.ok());
   auto w = std::move(World::create(s.value(), 2).value());
-  const std::size_t steam = 2;  // viscosity, heat, steam
-  ASSERT_STREQ(w->effects()[steam]->type(), "steam");
+  std::size_t steam = 0;
+  while (steam < w->effects().size() && std::string_view(w->effects()[steam]->type()) != "steam") ++steam;
+  ASSERT_LT(steam, w->effects().size()) << "the pour lists steam";
   w->advanceTo(1.2);
   const uint64_t airSteps = w->airField()->steps;
   ASSERT_GT(airSteps, 30u);
@@ -147,7 +150,7 @@ TEST(HandPour, AnEffectSwitchedOffRunsNothingUntilSwitchedOn) {
   ASSERT_TRUE(w->setEffectOn(steam, true).ok());
   w->advanceTo(2.5);
   EXPECT_GT(w->airField()->steps, airSteps + 10) << "and steps it again once on";
-  EXPECT_FALSE(w->setEffectOn(7, false).ok());
+  EXPECT_FALSE(w->setEffectOn(w->effects().size(), false).ok());
 }
 
 TEST(InputLog, BadLogsAreRefusedWithTheLine) {

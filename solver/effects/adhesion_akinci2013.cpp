@@ -83,24 +83,29 @@ class AdhesionAkinci2013 final : public Effect {
     const double h = inSetup.h, d = 0.5 * inSetup.scene.fluid.spacing;
     const double fluidPull = halfSpacePull(d, 0.0, h, [&](double inR) { return cohesionKernel(inR, h); });
     const float scale = static_cast<float>(inTension.gamma() * inSetup.scene.fluid.restDensity * fluidPull / m_table.at(float(d)));
-    for (const ColliderDesc& c : inSetup.scene.colliders) m_pull.push_back(scale * c.adhesion);
+    for (const ColliderDesc& c : inSetup.scene.colliders) {
+      if (c.adhesion > 0.0f) m_wets |= 1u << std::min<std::size_t>(m_pull.size(), 31);
+      m_pull.push_back(scale * c.adhesion);
+    }
   }
   const char* type() const override { return "adhesion"; }
   EffectStage stage() const override { return EffectStage::Forces; }
+  EffectNeeds needs() const override { return {.nearSolids = true}; }
 
   void apply(const EffectContext& inCtx) override {
     const FluidView& v = inCtx.view;
-    const auto clearanceCol = m_store.findColumn("wall_clearance");
-    if (!clearanceCol || v.n == 0) return;
-    const float* clearance = m_store.floats(*clearanceCol);
+    const auto nearCol = m_store.findColumn("wall_near");
+    if (!nearCol || v.n == 0) return;
+    const uint32_t* nearSolids = m_store.uints(*nearCol);
     const float h = inCtx.h;
     inCtx.pool.parallelFor(v.n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
       for (uint32_t i = inBegin; i < inEnd; ++i) {
-        // The density pass wrote each particle's distance to the nearest solid: most are far from all.
-        if (!(clearance[i] < h)) continue;
+        // The density pass marked the solids within h of each particle: most particles are far from all.
+        const uint32_t mask = nearSolids[i] & m_wets;
+        if (mask == 0) continue;
         Vec3 a{0, 0, 0};
         for (std::size_t b = 0; b < inCtx.prims.size() && b < m_pull.size(); ++b) {
-          if (m_pull[b] <= 0.0f) continue;
+          if (!(mask >> std::min<std::size_t>(b, 31) & 1u) || m_pull[b] <= 0.0f) continue;
           float d[5];
           Vec3 n[5];
           const int count = inCtx.prims[b].walls(v.x[i], v.y[i], v.z[i], h, d, n);
@@ -118,6 +123,7 @@ class AdhesionAkinci2013 final : public Effect {
   AdhesionTable m_table;
   ParticleStore& m_store;
   std::vector<float> m_pull;  ///< per collider: beta gamma rho0 [m / s^2 per unit G]
+  uint32_t m_wets = 0;        ///< the colliders with a pull, as bits of the column "wall_near"
 };
 
 }  // namespace

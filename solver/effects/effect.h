@@ -63,6 +63,10 @@ struct EffectNeeds {
   /// 2003 eq. 22) with this nu, so a neighbour pass that the step runs anyway may add it in place of apply()
   /// (the sum is the same up to rounding).
   float viscosityNu = 0.0f;
+  /// Which solids lie within h of each particle: the density pass, which finds every wall piece near a
+  /// particle anyway, then writes the column "wall_near" (bit min(b, 31) set: solid b, or one of 31 and
+  /// beyond), so the effect asks only those solids for their walls.
+  bool nearSolids = false;
 };
 
 /// An optional effect.

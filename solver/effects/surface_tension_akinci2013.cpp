@@ -1,5 +1,5 @@
 // Surface tension of Akinci, Akinci & Teschner 2013 (see surface_tension_akinci2013.h): one neighbour walk
-// for the normals, one for the forces.
+// for the normals, one for the forces; both over the step's pair list where it has one.
 #include "effects/surface_tension_akinci2013.h"
 
 #include <cmath>
@@ -31,13 +31,14 @@ void SurfaceTensionAkinci2013::apply(const EffectContext& inCtx) {
   if (m_sigma <= 0.0f || inCtx.view.n == 0) return;
   const PairList* list = inCtx.neighbours.pairList.pairs;
   withKernel(inCtx.kernel, inCtx.h, [&](const auto& inK) {
-    // The normals over the step's pair list where it has one (a DFSPH step), else over the cells.
+    // Both walks over the step's pair list where it has one (a DFSPH step), else over the cells.
     if (list) {
       listedNormals(inCtx, *list);
+      listedForces(inCtx, *list);
     } else {
       normals(inCtx, inK);
+      forces(inCtx);
     }
-    forces(inCtx);
   });
 }
 
@@ -49,6 +50,11 @@ void SurfaceTensionAkinci2013::listedNormals(const EffectContext& inCtx, const P
   float* ny = m_store.floats(m_n[1]);
   float* nz = m_store.floats(m_n[2]);
   const float scale = inCtx.h * inList.gStep;
+  // The force walk's records, 16 bytes per particle so one load per neighbour fetches each.
+  m_posMass.resize(4 * std::size_t(v.n));
+  m_normalRho.resize(4 * std::size_t(v.n));
+  float* pm = m_posMass.data();
+  float* nr = m_normalRho.data();
   inCtx.pool.parallelFor(v.n, kListBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     const PairBlock& pairs = inList.blocks[inBegin / kPassBlock];
     for (uint32_t i = inBegin; i < inEnd; ++i) {
@@ -60,6 +66,47 @@ void SurfaceTensionAkinci2013::listedNormals(const EffectContext& inCtx, const P
         gz = simd::fma(inGz, invRho, gz);
       });
       nx[i] = scale * simd::reduceAdd(gx), ny[i] = scale * simd::reduceAdd(gy), nz[i] = scale * simd::reduceAdd(gz);
+      float* a = pm + 4 * std::size_t(i);
+      float* b = nr + 4 * std::size_t(i);
+      a[0] = v.x[i], a[1] = v.y[i], a[2] = v.z[i], a[3] = v.m[i];
+      b[0] = nx[i], b[1] = ny[i], b[2] = nz[i], b[3] = v.rho[i];
+    }
+  });
+}
+
+void SurfaceTensionAkinci2013::listedForces(const EffectContext& inCtx, const PairList& inList) {
+  using F = simd::FloatP;
+  constexpr int W = simd::Traits<F>::kWidth;
+  const FluidView& v = inCtx.view;
+  const float h = inCtx.h, invH = 1.0f / h;
+  const float cScale = 32.0f / (std::numbers::pi_v<float> * h * h * h);
+  const float gamma = m_gamma, twoRho0 = 2.0f * m_rho0, tiny2 = 1e-12f * h * h;
+  const float* pm = m_posMass.data();
+  const float* nr = m_normalRho.data();
+  inCtx.pool.parallelFor(v.n, kListBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    const PairBlock& pairs = inList.blocks[inBegin / kPassBlock];
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      const float* b = nr + 4 * std::size_t(i);
+      const F xi(v.x[i]), yi(v.y[i]), zi(v.z[i]), nxi(b[0]), nyi(b[1]), nzi(b[2]), rhoi(b[3]);
+      F ax(0.0f), ay(0.0f), az(0.0f);
+      for (uint32_t k = inList.begin[i]; k < inList.end[i]; k += W) {
+        F xj, yj, zj, mj, nxj, nyj, nzj, rhoj;
+        simd::loadXyzwLanes(pm, pairs.j.data() + k, xj, yj, zj, mj);
+        simd::loadXyzwLanes(nr, pairs.j.data() + k, nxj, nyj, nzj, rhoj);
+        const F dx = xi - xj, dy = yi - yj, dz = zi - zj;
+        const F r2 = dx * dx + dy * dy + dz * dz;
+        // The padding pairs (i, i) are at r = 0 and add neither term.
+        const auto pair = r2 > F(tiny2);
+        const F r = simd::sqrt(simd::max(r2, F(tiny2)));
+        const F kij = simd::select(pair, F(twoRho0) / (rhoi + rhoj), F(0.0f));
+        const F coh = kij * mj * F(cScale) * cohesionShape(r * F(invH)) / r;
+        ax = simd::fma(coh, dx, simd::fma(kij, nxi - nxj, ax));
+        ay = simd::fma(coh, dy, simd::fma(kij, nyi - nyj, ay));
+        az = simd::fma(coh, dz, simd::fma(kij, nzi - nzj, az));
+      }
+      v.ax[i] -= gamma * simd::reduceAdd(ax);
+      v.ay[i] -= gamma * simd::reduceAdd(ay);
+      v.az[i] -= gamma * simd::reduceAdd(az);
     }
   });
 }
@@ -95,7 +142,6 @@ void SurfaceTensionAkinci2013::normals(const EffectContext& inCtx, const K& inK)
 }
 
 void SurfaceTensionAkinci2013::forces(const EffectContext& inCtx) {
-  constexpr float kInside2 = 0.08f * 0.08f;
   using F = simd::FloatW;
   const FluidView& v = inCtx.view;
   const float* nx = m_store.floats(m_n[0]);
@@ -108,15 +154,6 @@ void SurfaceTensionAkinci2013::forces(const EffectContext& inCtx) {
   inCtx.pool.parallelFor(v.n, kPassBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     CellGather<F, 5> gather(inCtx.neighbours.grid, v.x, v.y, v.z, {v.m, v.rho, nx, ny, nz});
     for (uint32_t i = inBegin; i < inEnd;) {
-      // Deep inside (every |n| of the group below kInside) both terms cancel to the lattice's noise: the
-      // group is skipped without gathering (in the pour, most of the tea at rest in the cup).
-      const uint32_t end = gather.groupEnd(i, inEnd);
-      bool near = false;
-      for (uint32_t k = i; k < end && !near; ++k) near = nx[k] * nx[k] + ny[k] * ny[k] + nz[k] * nz[k] > kInside2;
-      if (!near) {
-        i = end;
-        continue;
-      }
       const uint32_t groupEnd = gather.gather(i, inEnd);
       for (; i < groupEnd; ++i) {
         const F rhoi(v.rho[i]), nxi(nx[i]), nyi(ny[i]), nzi(nz[i]);

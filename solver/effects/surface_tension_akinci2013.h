@@ -14,13 +14,19 @@
 // The lattice is not the uniform fluid that estimate assumes and the curvature term adds its share: the
 // factor used, kLambda = 0.0126 (4.2 Lambda_KB), is the one at which a drop of 8 particles' radius keeps
 // Rayleigh's mode-2 period omega^2 = 8 sigma / (rho R^3) (tests/surface_tension_test.cpp: 6 and 8 mm drops at
-// 0.75 and 1 mm, sigma 0.03 and 0.065, within 9 %; the measure itself moves by some 5 % with the
+// 0.75 and 1 mm, sigma 0.03 and 0.065, within 6 %; the measure itself moves by some 5 % with the
 // particles' noise). The model's sigma grows with R / s: a drop of 12 particles' radius has a period
-// about 16 % shorter (PROFILING.md, known limits).
+// about 14 % shorter (PROFILING.md, known limits).
+//
+// Every particle takes both terms, deep ones included: their sums cancel only on average, and leaving
+// them out (a cut at |n| < 0.08) lengthened the 8 mm drop's period by 12 % per cell of particles and by
+// 31 % per particle.
 //
 // The step limit is Brackbill, Kothe & Zemach 1992's capillary-wave condition,
 // dt <= sqrt(rho s^3 / (2 pi sigma)).
 #pragma once
+
+#include <vector>
 
 #include "effects/effect.h"
 #include "simd/wide.h"
@@ -55,12 +61,16 @@ class SurfaceTensionAkinci2013 final : public Effect {
   template <class K>
   void normals(const EffectContext& inCtx, const K& inK);
   void forces(const EffectContext& inCtx);
-  /// The normals over the step's pair list (positions unchanged since the density pass built it).
+  /// The normals over the step's pair list (positions unchanged since the density pass built it), and
+  /// the force walk's records.
   void listedNormals(const EffectContext& inCtx, const PairList& inList);
+  /// The forces over the same pairs, the distances from the records' positions.
+  void listedForces(const EffectContext& inCtx, const PairList& inList);
 
   float m_sigma, m_gamma, m_rho0, m_spacing;
   ParticleStore& m_store;
   ColumnId m_n[3];
+  std::vector<float> m_posMass, m_normalRho;  ///< per particle (x, y, z, m) and (nx, ny, nz, rho)
 };
 
 }  // namespace sph

@@ -32,20 +32,6 @@ class CellGather {
              std::array<const float*, kCols> inCols)
       : m_grid(inGrid), m_x(inX), m_y(inY), m_z(inZ), m_cols(inCols) {}
 
-  /// The end of the group of particles starting at inBegin that share its cell (stopping at inEnd), without
-  /// gathering: for a pass that skips whole groups.
-  uint32_t groupEnd(uint32_t inBegin, uint32_t inEnd) const {
-    uint32_t end = inBegin + 1;
-    if (m_grid.collisionFree()) {
-      const uint32_t* keys = m_grid.sortedKeys();
-      while (end < inEnd && keys[end] == keys[inBegin]) ++end;
-    } else {
-      const CellCoord cell = m_grid.cellOf(m_x[inBegin], m_y[inBegin], m_z[inBegin]);
-      while (end < inEnd && m_grid.cellOf(m_x[end], m_y[end], m_z[end]) == cell) ++end;
-    }
-    return end;
-  }
-
   /// Gathers for the group of particles starting at inBegin that share its cell (stopping at inEnd);
   /// returns the end of the group.
   SPH_FORCE_INLINE uint32_t gather(uint32_t inBegin, uint32_t inEnd) {

@@ -31,6 +31,7 @@ struct WallSet {
   float rho0 = 1000.0f;
   float h = 0.0f;
   float* clearance = nullptr;  ///< when set, the density pass writes each particle's wall clearance
+  uint32_t* nearSolids = nullptr;  ///< when set, it writes which solids are within h (EffectNeeds::nearSolids)
 };
 
 template <class F, class K>

@@ -14,22 +14,27 @@ namespace sph {
 /// outClearance: the distance to the nearest solid (to the nearest of the open box's inner faces inside
 /// it), 1e30 without solids; collide uses it to skip particles that cannot have reached a wall. Beyond h
 /// it may be a lower bound (a mesh's block bound, Primitive::walls), which is all collide needs.
-inline float wallTerm(const WallSet& inWalls, float inX, float inY, float inZ, Vec3& outGrad, float& outClearance) {
+/// outNear: bit min(b, 31) set for each solid b with a piece within h.
+inline float wallTerm(const WallSet& inWalls, float inX, float inY, float inZ, Vec3& outGrad, float& outClearance,
+                      uint32_t& outNear) {
   outGrad = {0, 0, 0};
   outClearance = 1e30f;
+  outNear = 0;
   if (inWalls.prims == nullptr) return 0.0f;
   constexpr int kMaxNear = 16;
   float phis[kMaxNear];
   Vec3 grads[kMaxNear];
   int near = 0;
   float freeFraction = 1.0f;
-  for (const Primitive& p : *inWalls.prims) {
+  for (std::size_t b = 0; b < inWalls.prims->size(); ++b) {
     float d[5];
     Vec3 n[5];
-    const int count = p.walls(inX, inY, inZ, inWalls.h, d, n);
+    const int count = (*inWalls.prims)[b].walls(inX, inY, inZ, inWalls.h, d, n);
     for (int k = 0; k < count; ++k) {
       outClearance = std::min(outClearance, d[k]);
-      if (d[k] >= inWalls.h || near == kMaxNear) continue;
+      if (d[k] >= inWalls.h) continue;
+      outNear |= 1u << std::min<std::size_t>(b, 31);
+      if (near == kMaxNear) continue;
       const float dc = std::max(d[k], 0.0f);
       phis[near] = inWalls.table->phi(dc);
       grads[near] = n[k] * inWalls.table->dphi(dc);
