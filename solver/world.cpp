@@ -214,10 +214,11 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
     // A full neighbourhood: the particles of a cubic lattice within h, (4/3) pi (h / s)^3.
     const float expected = 4.18879f * f.supportFactor * f.supportFactor * f.supportFactor;
     w.m_dfsph = std::make_unique<DfsphSolver>(w.m_store, inScene.solver, expected);
-    // Force effects that read the neighbours' velocities sum over the divergence solve's pair list, which
-    // then also stores each pair's distance.
+    // Force effects that read the neighbours' velocities or the pairs' distances sum over the divergence
+    // solve's pair list, which then also stores each pair's distance.
     for (const auto& e : w.m_effects)
-      if (e->needs().neighbourVelocities && e->stage() == EffectStage::Forces) w.m_dfsph->listDistances(true);
+      if ((e->needs().neighbourVelocities || e->needs().pairDistances) && e->stage() == EffectStage::Forces)
+        w.m_dfsph->listDistances(true);
   }
   w.m_tait = f.restDensity * w.m_cs * w.m_cs / inScene.solver.gamma;
   return std::unique_ptr<World>(new World(std::move(impl)));

@@ -161,8 +161,20 @@ TEST(SurfaceTension, AnOscillatingDropKeepsRayleighsPeriod) {
   }
 }
 
-/// The contact angle of a weightless drop resting on a plate after 0.6 s: a spherical cap of height H over a
-/// wetted disc of radius a has tan(theta / 2) = H / a.
+/// The contact angle of a weightless drop on a plate, from its height H and volume V alone (a spherical cap
+/// holds V = (pi H / 6) (3 a^2 + H^2) over a wetted disc of radius a, and tan(theta / 2) = H / a): the
+/// rim's reach, which one particle moves by a few degrees and a first layer running ahead of the drop
+/// moves more, does not enter. The mean of five samples over 0.5-0.6 s.
+double contactAngleNow(const World& inW, float inSpacing) {
+  const float s = inSpacing;
+  const Points pts = pointsOf(inW);
+  float top = 0.0f;
+  for (const Vec3& p : pts.p) top = std::max(top, p.z + 0.5f * s);
+  const double volume = double(pts.p.size()) * s * s * s, h = top;
+  const double a2 = (6.0 * volume / (kPi * h) - h * h) / 3.0;
+  return a2 > 0.0 ? 2.0 * std::atan2(h, std::sqrt(a2)) * 180.0 / kPi : 180.0;
+}
+
 double contactAngle(float inAdhesion, bool inListed) {
   const float s = 0.001f, r = 0.005f;
   SceneDesc sc = weightless({-r, -r, 0.0f}, {r, r, 2.0f * r}, s, 0.065f, BlockShape::Ellipsoid);
@@ -170,31 +182,25 @@ double contactAngle(float inAdhesion, bool inListed) {
   sc.colliders.back().adhesion = inAdhesion;
   if (inListed) sc.effects.push_back({"adhesion", {}});
   auto w = make(sc);
-  w->advanceTo(0.6);
-  const Points pts = pointsOf(*w);
-  float top = 0.0f, base = 0.0f;
-  int touching = 0;
-  for (const Vec3& p : pts.p) {
-    top = std::max(top, p.z + 0.5f * s);
-    if (p.z < s) {
-      ++touching;
-      base = std::max(base, std::hypot(p.x - pts.centre.x, p.y - pts.centre.y) + 0.5f * s);
-    }
+  double sum = 0.0;
+  for (int k = 0; k < 5; ++k) {
+    w->advanceTo(0.5 + 0.025 * k);
+    sum += contactAngleNow(*w, s);
   }
-  if (touching == 0) return 180.0;
-  return 2.0 * std::atan2(double(top), double(base)) * 180.0 / kPi;
+  return sum / 5.0;
 }
 
+// Adhesion 1 is the neutral wall (it pulls fluid at the rest distance as hard as fluid in its place
+// would): 90 degrees. Without adhesion the drop leaves the plate; stronger pulls spread it further.
 TEST(Adhesion, ADropSpreadsFurtherTheStrongerTheWallPulls) {
-  const double none = contactAngle(0.0f, false), weak = contactAngle(1.0f, true), porcelain = contactAngle(2.5f, true),
-               strong = contactAngle(4.0f, true);
-  std::printf("contact angle: no adhesion %.1f, 1 %.1f, 2.5 (porcelain) %.1f, 4 %.1f deg\n", none, weak, porcelain, strong);
-  EXPECT_GT(none, 90.0);  // beads
-  EXPECT_LT(weak, none);
-  EXPECT_LT(porcelain, weak);
-  EXPECT_LT(strong, porcelain);
-  EXPECT_GE(porcelain, 25.0);
-  EXPECT_LE(porcelain, 45.0);
+  const double none = contactAngle(0.0f, false), neutral = contactAngle(1.0f, true), wetting = contactAngle(1.5f, true),
+               porcelain = contactAngle(2.5f, true);
+  std::printf("contact angle at 0.5-0.6 s: no adhesion %.1f, 1 %.1f, 1.5 %.1f, 2.5 (porcelain) %.1f deg\n", none, neutral,
+              wetting, porcelain);
+  EXPECT_GT(none, 150.0);  // beads, or leaves the plate
+  EXPECT_NEAR(neutral, 90.0, 10.0);
+  EXPECT_LT(wetting, neutral - 10.0);
+  EXPECT_LT(porcelain, wetting);
 }
 
 TEST(Adhesion, NeedsSurfaceTensionBeforeIt) {

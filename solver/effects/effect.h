@@ -67,6 +67,9 @@ struct EffectNeeds {
   /// particle anyway, then writes the column "wall_near" (bit min(b, 31) set: solid b, or one of 31 and
   /// beyond), so the effect asks only those solids for their walls.
   bool nearSolids = false;
+  /// Sums over the pair list's G_ij = m_j grad W_ij at its distances |x_ij| (a DFSPH step): the list then
+  /// stores them (PairBlock::r).
+  bool pairDistances = false;
 };
 
 /// An optional effect.

@@ -31,10 +31,11 @@ void SurfaceTensionAkinci2013::apply(const EffectContext& inCtx) {
   if (m_sigma <= 0.0f || inCtx.view.n == 0) return;
   const PairList* list = inCtx.neighbours.pairList.pairs;
   withKernel(inCtx.kernel, inCtx.h, [&](const auto& inK) {
-    // Both walks over the step's pair list where it has one (a DFSPH step), else over the cells.
-    if (list) {
+    // Both walks over the step's pair list where it has one with its distances (a DFSPH step, which
+    // stores them because needs() asks), else over the cells.
+    if (list && list->distances) {
       listedNormals(inCtx, *list);
-      listedForces(inCtx, *list);
+      listedForces(inCtx, *list, inK);
     } else {
       normals(inCtx, inK);
       forces(inCtx);
@@ -50,10 +51,8 @@ void SurfaceTensionAkinci2013::listedNormals(const EffectContext& inCtx, const P
   float* ny = m_store.floats(m_n[1]);
   float* nz = m_store.floats(m_n[2]);
   const float scale = inCtx.h * inList.gStep;
-  // The force walk's records, 16 bytes per particle so one load per neighbour fetches each.
-  m_posMass.resize(4 * std::size_t(v.n));
+  // The force walk's records, (nx, ny, nz, rho) in 16 bytes, so one load per neighbour fetches them.
   m_normalRho.resize(4 * std::size_t(v.n));
-  float* pm = m_posMass.data();
   float* nr = m_normalRho.data();
   inCtx.pool.parallelFor(v.n, kListBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     const PairBlock& pairs = inList.blocks[inBegin / kPassBlock];
@@ -66,43 +65,43 @@ void SurfaceTensionAkinci2013::listedNormals(const EffectContext& inCtx, const P
         gz = simd::fma(inGz, invRho, gz);
       });
       nx[i] = scale * simd::reduceAdd(gx), ny[i] = scale * simd::reduceAdd(gy), nz[i] = scale * simd::reduceAdd(gz);
-      float* a = pm + 4 * std::size_t(i);
       float* b = nr + 4 * std::size_t(i);
-      a[0] = v.x[i], a[1] = v.y[i], a[2] = v.z[i], a[3] = v.m[i];
       b[0] = nx[i], b[1] = ny[i], b[2] = nz[i], b[3] = v.rho[i];
     }
   });
 }
 
-void SurfaceTensionAkinci2013::listedForces(const EffectContext& inCtx, const PairList& inList) {
+template <class K>
+void SurfaceTensionAkinci2013::listedForces(const EffectContext& inCtx, const PairList& inList, const K& inK) {
+  // The list's G_ij = m_j W'(r) x_ij / r gives the cohesion's m_j C(r) x_ij / r as G_ij C(r) / W'(r):
+  // the neighbour's mass and direction without its position (W' < 0 on (0, h), so the ratio is finite).
   using F = simd::FloatP;
   constexpr int W = simd::Traits<F>::kWidth;
   const FluidView& v = inCtx.view;
   const float h = inCtx.h, invH = 1.0f / h;
   const float cScale = 32.0f / (std::numbers::pi_v<float> * h * h * h);
-  const float gamma = m_gamma, twoRho0 = 2.0f * m_rho0, tiny2 = 1e-12f * h * h;
-  const float* pm = m_posMass.data();
+  const float gamma = m_gamma, twoRho0 = 2.0f * m_rho0, tiny = 1e-6f * h, cg = cScale * inList.gStep;
   const float* nr = m_normalRho.data();
   inCtx.pool.parallelFor(v.n, kListBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     const PairBlock& pairs = inList.blocks[inBegin / kPassBlock];
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       const float* b = nr + 4 * std::size_t(i);
-      const F xi(v.x[i]), yi(v.y[i]), zi(v.z[i]), nxi(b[0]), nyi(b[1]), nzi(b[2]), rhoi(b[3]);
+      const F nxi(b[0]), nyi(b[1]), nzi(b[2]), rhoi(b[3]);
       F ax(0.0f), ay(0.0f), az(0.0f);
       for (uint32_t k = inList.begin[i]; k < inList.end[i]; k += W) {
-        F xj, yj, zj, mj, nxj, nyj, nzj, rhoj;
-        simd::loadXyzwLanes(pm, pairs.j.data() + k, xj, yj, zj, mj);
+        F nxj, nyj, nzj, rhoj;
         simd::loadXyzwLanes(nr, pairs.j.data() + k, nxj, nyj, nzj, rhoj);
-        const F dx = xi - xj, dy = yi - yj, dz = zi - zj;
-        const F r2 = dx * dx + dy * dy + dz * dz;
-        // The padding pairs (i, i) are at r = 0 and add neither term.
-        const auto pair = r2 > F(tiny2);
-        const F r = simd::sqrt(simd::max(r2, F(tiny2)));
+        const F r = simd::load<F>(pairs.r.data() + k);
+        // The padding pairs (i, i) are at r = 0 and add neither term; a pair at r = h (W' = 0 and C = 0)
+        // adds no cohesion.
+        const auto pair = r > F(tiny);
         const F kij = simd::select(pair, F(twoRho0) / (rhoi + rhoj), F(0.0f));
-        const F coh = kij * mj * F(cScale) * cohesionShape(r * F(invH)) / r;
-        ax = simd::fma(coh, dx, simd::fma(kij, nxi - nxj, ax));
-        ay = simd::fma(coh, dy, simd::fma(kij, nyi - nyj, ay));
-        az = simd::fma(coh, dz, simd::fma(kij, nzi - nzj, az));
+        const F dw = inK.dwdr(r);
+        const auto pulls = pair & (dw < F(0.0f));
+        const F coh = simd::select(pulls, kij * F(cg) * cohesionShape(r * F(invH)) / simd::select(pulls, dw, F(-1.0f)), F(0.0f));
+        ax = simd::fma(coh, simd::loadFixed16(pairs.gx.data() + k, F{}), simd::fma(kij, nxi - nxj, ax));
+        ay = simd::fma(coh, simd::loadFixed16(pairs.gy.data() + k, F{}), simd::fma(kij, nyi - nyj, ay));
+        az = simd::fma(coh, simd::loadFixed16(pairs.gz.data() + k, F{}), simd::fma(kij, nzi - nzj, az));
       }
       v.ax[i] -= gamma * simd::reduceAdd(ax);
       v.ay[i] -= gamma * simd::reduceAdd(ay);

@@ -41,6 +41,7 @@ class SurfaceTensionAkinci2013 final : public Effect {
   SurfaceTensionAkinci2013(float inSigma, const EffectSetup& inSetup);
   const char* type() const override { return "surface_tension"; }
   EffectStage stage() const override { return EffectStage::Forces; }
+  EffectNeeds needs() const override { return {.pairDistances = true}; }
   void apply(const EffectContext& inCtx) override;
   float maxTimeStep(float) const override;
 
@@ -64,13 +65,14 @@ class SurfaceTensionAkinci2013 final : public Effect {
   /// The normals over the step's pair list (positions unchanged since the density pass built it), and
   /// the force walk's records.
   void listedNormals(const EffectContext& inCtx, const PairList& inList);
-  /// The forces over the same pairs, the distances from the records' positions.
-  void listedForces(const EffectContext& inCtx, const PairList& inList);
+  /// The forces over the same pairs, at the list's distances.
+  template <class K>
+  void listedForces(const EffectContext& inCtx, const PairList& inList, const K& inK);
 
   float m_sigma, m_gamma, m_rho0, m_spacing;
   ParticleStore& m_store;
   ColumnId m_n[3];
-  std::vector<float> m_posMass, m_normalRho;  ///< per particle (x, y, z, m) and (nx, ny, nz, rho)
+  std::vector<float> m_normalRho;  ///< per particle (nx, ny, nz, rho), for the listed force walk
 };
 
 }  // namespace sph

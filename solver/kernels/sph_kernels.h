@@ -54,6 +54,15 @@ struct CubicSpline {
   F gradScale(F inR) const {
     return gradScale(inR, F(1.0f) / simd::max(inR, F(1e-30f)));
   }
+  /// dW/dr (no division: what turns a listed m_j grad W_ij back into m_j x_ij / r).
+  template <class F>
+  F dwdr(F inR) const {
+    const F q = inR * F(invH);
+    const F oneMinusQ = simd::max(F(1.0f) - q, F(0.0f));
+    const F inner = F(l * invH) * q * (F(3.0f) * q - F(2.0f));
+    const F outer = F(-l * invH) * oneMinusQ * oneMinusQ;
+    return simd::select(q <= F(0.5f), inner, outer);
+  }
 };
 
 /// Wendland C2 with support radius h.
@@ -79,6 +88,12 @@ struct WendlandC2 {
     const F q = inR * F(invH);
     const F a = simd::max(F(1.0f) - q, F(0.0f));
     return F(-20.0f * k * invH * invH) * a * a * a;
+  }
+  template <class F>
+  F dwdr(F inR) const {
+    const F q = inR * F(invH);
+    const F a = simd::max(F(1.0f) - q, F(0.0f));
+    return F(-20.0f * k * invH) * q * a * a * a;
   }
 };
 
