@@ -55,9 +55,8 @@ TEST(PourHeavy, TeaLeavesTheSpoutAndFillsTheCup) {
 
 // The whole pour, step by step (Release only: ~10 s). After every step no particle centre is within s/4
 // of a wall, i.e. none is inside a shell and the contacts hold: collide keeps centres s/2 from the walls
-// at the pose of the step's start, and the teapot, tilting back at up to 1.25 rad/s from 8.75 s, could
-// end a step up to ~0.3 mm nearer (measured: 1.25 mm at the closest, the contact distance: the pot tilts
-// back once it is empty, 5 947 steps).
+// at the pose of the step's start, and the teapot, tilting back at up to 1.25 rad/s from 8.4 s, ends a
+// step up to ~0.3 mm nearer (measured: 1.0 mm at the closest, against the 1.25 mm contact distance).
 // Every emitted particle is there. At the end the tea is accounted for: in the cup, in flight or
 // spilled on the table, each particle carrying m / rho0 of tea; at least 10 000 particles in the cup
 // (what the real-time pour promises), at most 1 % spilled, and the tea in the cup holds its volume: sum
