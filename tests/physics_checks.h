@@ -26,8 +26,23 @@ inline std::unique_ptr<World> make(const SceneDesc& inScene, int inThreads = 2) 
   return w.ok() ? std::move(w.value()) : nullptr;
 }
 
-/// The invariants every hard case must keep.
-inline void expectSane(const World& inW, uint32_t inCount, double inMaxKinetic) {
+/// The fluid's mechanical energy: kinetic plus potential, m g (z - floor), summed over the particles.
+inline double energyBudget(const World& inW, float inFloorZ) {
+  double e = 0;
+  const ParticleStore& s = inW.particles();
+  const float g = length(inW.scene().gravity);
+  for (uint32_t i = 0; i < s.size(); ++i) {
+    const float* v[] = {s.floats(ParticleStore::kVelX), s.floats(ParticleStore::kVelY), s.floats(ParticleStore::kVelZ)};
+    const float m = s.floats(ParticleStore::kMass)[i];
+    e += m * g * (s.floats(ParticleStore::kPosZ)[i] - inFloorZ) + 0.5 * m * (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]);
+  }
+  return e;
+}
+
+/// The invariants every hard case must keep. inEnergy: the fluid's mechanical energy at the start
+/// (energyBudget with the floor at z = 0), which viscosity, contacts and friction can only take away:
+/// kinetic plus potential energy may not exceed it by more than inGain of it (float rounding by default).
+inline void expectSane(const World& inW, uint32_t inCount, double inEnergy, double inGain = 1e-5) {
   const ParticleStore& s = inW.particles();
   ASSERT_EQ(s.size(), inCount) << "particles were lost or created";
   const float r = 0.5f * inW.scene().fluid.spacing;
@@ -45,20 +60,9 @@ inline void expectSane(const World& inW, uint32_t inCount, double inMaxKinetic) 
       }
     }
   }
-  EXPECT_LE(inW.stats().kineticEnergy, inMaxKinetic);
-}
-
-/// Potential energy available to a scene: total mass x g x (fluid top - tank floor), plus initial KE.
-inline double energyBudget(const World& inW, float inFloorZ) {
-  double e = 0;
-  const ParticleStore& s = inW.particles();
-  const float g = length(inW.scene().gravity);
-  for (uint32_t i = 0; i < s.size(); ++i) {
-    const float* v[] = {s.floats(ParticleStore::kVelX), s.floats(ParticleStore::kVelY), s.floats(ParticleStore::kVelZ)};
-    const float m = s.floats(ParticleStore::kMass)[i];
-    e += m * g * (s.floats(ParticleStore::kPosZ)[i] - inFloorZ) + 0.5 * m * (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i]);
-  }
-  return e;
+  const double energy = energyBudget(inW, 0.0f);
+  EXPECT_LE(energy, inEnergy * (1.0 + inGain) + 1e-9) << "kinetic + potential energy " << energy << " J grew from "
+                                                      << inEnergy << " J (kinetic " << inW.stats().kineticEnergy << " J)";
 }
 
 // A block of tea [lo, hi] at 2.5 mm in the committed teacup on the table (DFSPH, the pour's viscosity).
