@@ -114,8 +114,12 @@ void World::Impl::applyForceEffects(const NeighbourSource& inNeighbours, bool in
   const EffectContext ctx{m_pool, v, m_scene.fluid.kernel, m_h, 0.0f, inNeighbours, m_time, m_prims, m_wallTable};
   for (std::size_t k = 0; k < m_effects.size(); ++k) {
     const Effect& e = *m_effects[k];
-    if (m_effectOn[k] && e.stage() == EffectStage::Forces && !(inSkipFused && e.needs().viscosityNu > 0.0f))
+    if (!m_effectOn[k] || e.stage() != EffectStage::Forces) continue;
+    if (inSkipFused && e.needs().viscosityNu > 0.0f) {
+      m_effects[k]->applyBeyondFused(ctx);
+    } else {
       m_effects[k]->apply(ctx);
+    }
   }
 }
 

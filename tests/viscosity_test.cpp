@@ -1,8 +1,9 @@
-// The viscosity effect's nu, measured: a Taylor-Green vortex in a free-slip box (weightless, frictionless
+// The viscosity effect's nu, measured, and its walls: a Taylor-Green vortex in a free-slip box (weightless, frictionless
 // walls) is an exact Navier-Stokes solution, u = U sin(kx) cos(kz), w = -U cos(kx) sin(kz) with
 // k = pi / L, whose amplitude decays as exp(-2 nu k^2 t). The walls are free-slip for the viscosity too
 // (its sum has no wall term), as the solution's are. The amplitude is the velocity field projected onto
-// the mode, so the other modes the particles' noise adds do not enter.
+// the mode, so the other modes the particles' noise adds do not enter. With `walls` 1 a plate is
+// no-slip: a layer sliding over it slows as Stokes' first problem says.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -79,6 +80,64 @@ TEST(Viscosity, ATaylorGreenVortexDecaysNearTheViscositySet) {
     EXPECT_GT(d.late, 0.75) << int(solver);
     EXPECT_LT(d.late, 1.05) << int(solver);
   }
+}
+
+/// A weightless layer of fluid sliding at 0.1 m/s over a plate (DFSPH): its mean velocity and its bottom
+/// and top layers' after inT, over 0.1 m/s, with the viscosity's walls at inWalls.
+struct Slide {
+  double mean, bottom, top;
+};
+
+Slide slide(float inWalls, double inT) {
+  const float s = 0.005f, u = 0.1f;
+  SceneDesc scene = test::blockScene({0, 0, 0}, {0.2f, 0.05f, 0.04f}, s);
+  scene.gravity = {0, 0, 0};
+  ColliderDesc plate = test::ground(0.0f);
+  plate.friction = 0.0f;
+  scene.colliders.push_back(plate);
+  scene.effects.push_back({"viscosity", {{"nu", 1e-3f}, {"walls", inWalls}}});
+  scene.solver.type = SolverType::Dfsph;
+  scene.solver.maxTimeStep = 0.002f;
+  auto w = test::make(scene);
+  EXPECT_TRUE(w);
+  if (!w) return {};
+  ParticleStore& p = w->particles();
+  for (uint32_t i = 0; i < p.size(); ++i) p.floats(ParticleStore::kVelX)[i] = u;
+  w->advanceTo(inT);
+  double sum = 0.0, bottom = 0.0, top = 0.0;
+  int nb = 0, nt = 0;
+  for (uint32_t i = 0; i < p.size(); ++i) {
+    const float z = p.floats(ParticleStore::kPosZ)[i], vx = p.floats(ParticleStore::kVelX)[i];
+    sum += vx;
+    if (z < s) bottom += vx, ++nb;
+    if (z > 0.03f) top += vx, ++nt;
+  }
+  return {sum / p.size() / u, nb ? bottom / nb / u : 0.0, nt ? top / nt / u : 0.0};
+}
+
+// Free-slip (the default) leaves a uniform slide alone. No-slip drags it from the plate up as in Stokes'
+// first problem, u / U = erf(z / (2 sqrt(nu t))): over 0.2 s at nu 1e-3 the layer's mean falls to 0.61
+// (the profile's mean over its 40 mm) and its top, past 30 mm, keeps 0.92. Measured: 0.657 and 0.924,
+// a deficit 12 % short of the profile's, as the Taylor-Green vortex's nu is weak; the first layer, at
+// s / 2 from the plate, keeps 0.18 where the profile has 0.10.
+TEST(Viscosity, ANoSlipPlateDragsTheFluidSlidingOverIt) {
+  const Slide free = slide(0.0f, 0.2), noSlip = slide(1.0f, 0.2);
+  std::printf("mean / bottom / top velocity over 0.1 m/s after 0.2 s: free-slip %.3f / %.3f / %.3f, no-slip %.3f / %.3f / %.3f\n",
+              free.mean, free.bottom, free.top, noSlip.mean, noSlip.bottom, noSlip.top);
+  // Stokes' profile averaged over the layer's depth, and over its top (30-40 mm).
+  const double depth = 0.04, delta = 2.0 * std::sqrt(1e-3 * 0.2);
+  double mean = 0.0, top = 0.0;
+  constexpr int kSteps = 400;
+  for (int k = 0; k < kSteps; ++k) {
+    const double z = depth * (k + 0.5) / kSteps;
+    mean += std::erf(z / delta) / kSteps;
+    if (z > 0.03) top += std::erf(z / delta) / (kSteps / 4);
+  }
+  EXPECT_GT(free.mean, 0.99);
+  EXPECT_GT(free.bottom, 0.98);
+  EXPECT_NEAR(1.0 - noSlip.mean, 1.0 - mean, 0.2 * (1.0 - mean)) << "Stokes' profile's mean " << mean;
+  EXPECT_NEAR(noSlip.top, top, 0.03) << "Stokes' profile at the top " << top;
+  EXPECT_LT(noSlip.bottom, 0.3);
 }
 
 }  // namespace

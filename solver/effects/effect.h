@@ -80,6 +80,9 @@ class Effect {
   virtual EffectStage stage() const = 0;
   /// Runs the effect over all particles.
   virtual void apply(const EffectContext& inCtx) = 0;
+  /// Where a step's neighbour pass took the effect's fluid sum in place of apply() (EffectNeeds::
+  /// viscosityNu), what it leaves to the effect (the viscosity's walls); runs in apply()'s place.
+  virtual void applyBeyondFused(const EffectContext&) {}
   /// Largest stable step this effect allows for support radius h (infinity when unconstrained).
   virtual float maxTimeStep(float) const { return 1e30f; }
   /// What it reads (EffectNeeds); the default reads nothing beyond its own particle.

@@ -20,7 +20,8 @@ const std::vector<EffectInfo>& effectRegistry() {
   static const std::vector<EffectInfo> kRegistry = {
       {"viscosity",
        "Laminar viscosity, Mueller et al. 2003 eq. (22) Laplacian, as an acceleration",
-       {{"nu", 1e-3f, 0.0f, 1.0f, "kinematic viscosity [m^2/s] (water 1e-6; 1e-3..1e-2 damps coarse WCSPH)"}},
+       {{"nu", 1e-3f, 0.0f, 1.0f, "kinematic viscosity [m^2/s] (water 1e-6; 1e-3..1e-2 damps coarse WCSPH)"},
+        {"walls", 0.0f, 0.0f, 1.0f, "1: the solids are no-slip walls for the viscosity, 0: free-slip, between: partial slip"}},
        &makeViscosityMuller2003},
       {"xsph",
        "XSPH velocity smoothing, Monaghan 1989: v_i += c sum_j (m_j/rho_j) (v_j - v_i) W_ij",

@@ -5,7 +5,17 @@
 // diffusion limit, Monaghan 1992). Uses no columns of its own. It declares its exact form
 // (EffectNeeds::viscosityNu), so a WCSPH step adds it inside the pressure-force pass (same formula in
 // passes/sph_passes.cpp) and DFSPH runs apply() over the divergence solve's pair list.
+//
+// With `walls` 1 the solids take part as no-slip walls: the same sum over the boundary particles of Akinci
+// et al. 2012 (their viscous boundary force), integrated over the solid half-space behind each wall piece
+// at distance d like the density's wall term, is nu L(d) (v_wall - v_i) with
+//     L(d) = int_{z >= d} lap W_visc(|y|) dy = 90 / h^6 int_d^h (h - r) r (r - d) dr
+// (the cap of radius r beyond the plane has area 2 pi r (r - d)); between 0 and 1 the term is scaled
+// (partial slip). At 0 (the default) the walls are free-slip for the viscosity, and a dam break's front runs 8-10 % ahead of Martin & Moyce (PROFILING.md).
 #include <algorithm>
+#include <vector>
+
+#include "colliders/collider.h"
 
 #include "effects/effect.h"
 #include "effects/velocity_difference.h"
@@ -13,13 +23,47 @@
 namespace sph {
 namespace {
 
+/// L(d) on [0, h], tabulated.
+class WallLaplacian {
+ public:
+  explicit WallLaplacian(float inH) : m_h(inH), m_l(kSamples + 1) {
+    const double h = inH;
+    for (int k = 0; k <= kSamples; ++k) {
+      const double d = h * k / kSamples;
+      constexpr int kSteps = 400;
+      double sum = 0.0;
+      for (int q = 0; q < kSteps; ++q) {
+        const double r = d + (h - d) * (q + 0.5) / kSteps;
+        sum += (h - r) * r * (r - d) * (h - d) / kSteps;
+      }
+      m_l[k] = static_cast<float>(90.0 / (h * h * h * h * h * h) * sum);
+    }
+  }
+  float at(float inD) const {
+    const float t = std::clamp(inD / m_h, 0.0f, 1.0f) * kSamples;
+    const int k = std::min(static_cast<int>(t), kSamples - 1);
+    return m_l[k] + (t - k) * (m_l[k + 1] - m_l[k]);
+  }
+
+ private:
+  static constexpr int kSamples = 256;
+  float m_h;
+  std::vector<float> m_l;
+};
+
 class ViscosityMuller2003 final : public Effect {
  public:
-  explicit ViscosityMuller2003(float inNu) : m_nu(inNu) {}
+  ViscosityMuller2003(float inNu, float inWalls, const EffectSetup& inSetup)
+      : m_nu(inNu), m_walls(inWalls), m_wallLaplacian(inSetup.h), m_store(inSetup.store) {}
   const char* type() const override { return "viscosity"; }
   EffectStage stage() const override { return EffectStage::Forces; }
   float maxTimeStep(float inH) const override { return m_nu > 0.0f ? 0.125f * inH * inH / m_nu : 1e30f; }
-  EffectNeeds needs() const override { return {.neighbourVelocities = true, .viscosityNu = m_nu}; }
+  EffectNeeds needs() const override {
+    return {.neighbourVelocities = true, .viscosityNu = m_nu, .nearSolids = m_walls > 0.0f};
+  }
+  void applyBeyondFused(const EffectContext& inCtx) override {
+    if (m_walls > 0.0f) applyWalls(inCtx);
+  }
 
   void apply(const EffectContext& inCtx) override {
     using F = simd::FloatW;
@@ -33,16 +77,48 @@ class ViscosityMuller2003 final : public Effect {
           v.ay[inI] += nu * inSy;
           v.az[inI] += nu * inSz;
         });
+    if (m_walls > 0.0f) applyWalls(inCtx);
   }
 
  private:
+  /// nu L(d) (v_wall - v_i) for each wall piece within h, over the solids the density pass marked.
+  void applyWalls(const EffectContext& inCtx) const {
+    const FluidView& v = inCtx.view;
+    const auto nearCol = m_store.findColumn("wall_near");
+    if (!nearCol || v.n == 0) return;
+    const uint32_t* nearSolids = m_store.uints(*nearCol);
+    const float h = inCtx.h, nu = m_nu * m_walls;
+    inCtx.pool.parallelFor(v.n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+      for (uint32_t i = inBegin; i < inEnd; ++i) {
+        if (nearSolids[i] == 0) continue;
+        const Vec3 x{v.x[i], v.y[i], v.z[i]}, vi{v.vx[i], v.vy[i], v.vz[i]};
+        Vec3 a{0, 0, 0};
+        for (std::size_t b = 0; b < inCtx.prims.size(); ++b) {
+          if (!(nearSolids[i] >> std::min<std::size_t>(b, 31) & 1u)) continue;
+          const Primitive& p = inCtx.prims[b];
+          float d[5];
+          Vec3 n[5];
+          const int count = p.walls(x.x, x.y, x.z, h, d, n);
+          for (int k = 0; k < count; ++k)
+            if (d[k] < h) a = a + (p.velocityAt(x) - vi) * m_wallLaplacian.at(std::max(d[k], 0.0f));
+        }
+        v.ax[i] += nu * a.x;
+        v.ay[i] += nu * a.y;
+        v.az[i] += nu * a.z;
+      }
+    });
+  }
+
   float m_nu;
+  float m_walls;  ///< 1: no-slip walls, 0: free-slip, between: the wall term scaled (partial slip)
+  WallLaplacian m_wallLaplacian;
+  ParticleStore& m_store;
 };
 
 }  // namespace
 
-Result<std::unique_ptr<Effect>> makeViscosityMuller2003(const std::vector<float>& inValues, const EffectSetup&) {
-  return std::unique_ptr<Effect>(std::make_unique<ViscosityMuller2003>(inValues.at(0)));
+Result<std::unique_ptr<Effect>> makeViscosityMuller2003(const std::vector<float>& inValues, const EffectSetup& inSetup) {
+  return std::unique_ptr<Effect>(std::make_unique<ViscosityMuller2003>(inValues.at(0), inValues.at(1), inSetup));
 }
 
 }  // namespace sph
