@@ -103,7 +103,7 @@ int Primitive::walls(float inX, float inY, float inZ, float inNear, float* outD,
   return 1;
 }
 
-WallKernelTable::WallKernelTable(KernelType inKernel, float inH, float inSpacing) : m_h(inH) {
+WallKernelTable::WallKernelTable(KernelType inKernel, float inH, float inSpacing) {
   // The wall is layers of boundary particles at the fluid's spacing s (Akinci et al. 2012), integrated
   // exactly within each layer: Phi(d) = s sum_k A(d + (k + 1/2) s), with
   // A(z) = 2 pi int_0^sqrt(h^2 - z^2) W(sqrt(rho^2 + z^2)) rho drho the kernel's integral over a plane.
@@ -133,23 +133,16 @@ WallKernelTable::WallKernelTable(KernelType inKernel, float inH, float inSpacing
     return s * sum;
   };
   const double lattice = latticeSum(inKernel, inH, inSpacing);
-  m_phi.resize(kSamples + 1);
-  m_dphi.resize(kSamples + 1);
+  constexpr int kSamples = DistanceTable::kSamples;
+  m_phi = DistanceTable::sample(inH, [&](double inD) { return layers(inD) / lattice; });
+  const std::vector<float>& phi = m_phi.samples();
+  std::vector<float> dphi(kSamples + 1);
   const double dd = double(inH) / kSamples;
-  for (int i = 0; i <= kSamples; ++i) m_phi[i] = static_cast<float>(layers(i * dd) / lattice);
   for (int i = 0; i <= kSamples; ++i) {
     const int a = std::max(i - 1, 0), b = std::min(i + 1, kSamples);
-    m_dphi[i] = static_cast<float>((m_phi[b] - m_phi[a]) / ((b - a) * dd));
+    dphi[i] = static_cast<float>((phi[b] - phi[a]) / ((b - a) * dd));
   }
-}
-
-float WallKernelTable::lookup(const std::vector<float>& inT, float inD) const {
-  // Beyond the support, and NaN (a particle with a non-finite position), contribute nothing.
-  if (inT.empty() || !(inD < m_h)) return 0.0f;
-  const float u = std::clamp(inD / m_h, 0.0f, 1.0f) * kSamples;
-  const int i = std::min(static_cast<int>(u), kSamples - 1);
-  const float f = u - float(i);
-  return inT[i] + (inT[i + 1] - inT[i]) * f;
+  m_dphi = DistanceTable(inH, std::move(dphi));
 }
 
 Vec3 rotateAbout(Vec3 inV, Vec3 inK, float inRadians) {

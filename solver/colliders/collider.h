@@ -18,6 +18,7 @@
 #include <memory>
 #include <vector>
 
+#include "colliders/distance_table.h"
 #include "colliders/mesh_sdf.h"
 #include "sph/result.h"
 #include "kernels/sph_kernels.h"
@@ -82,15 +83,12 @@ class WallKernelTable {
   WallKernelTable() = default;
   WallKernelTable(KernelType inKernel, float inH, float inSpacing);
   /// Kernel fraction behind a wall at distance d (0.5 at d = 0, 0 at d >= h).
-  float phi(float inD) const { return lookup(m_phi, inD); }
+  float phi(float inD) const { return m_phi.at(inD); }
   /// dPhi/dd (<= 0).
-  float dphi(float inD) const { return lookup(m_dphi, inD); }
+  float dphi(float inD) const { return m_dphi.at(inD); }
 
  private:
-  static constexpr int kSamples = 256;
-  float lookup(const std::vector<float>& inT, float inD) const;
-  float m_h = 1.0f;
-  std::vector<float> m_phi, m_dphi;
+  DistanceTable m_phi, m_dphi;
 };
 
 /// Rotates a point or direction about a unit axis by an angle [rad] (Rodrigues).

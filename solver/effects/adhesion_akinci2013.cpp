@@ -20,25 +20,12 @@
 #include <numbers>
 
 #include "colliders/collider.h"
+#include "colliders/distance_table.h"
 #include "core/assert.h"
 #include "effects/surface_tension_akinci2013.h"
 
 namespace sph {
 namespace {
-
-/// pi int_max(lo, d)^h f(r) r^2 (1 - d^2 / r^2) dr: the pull of a solid half-space at distance d through
-/// a radial kernel f that acts from lo to h.
-template <class Fn>
-double halfSpacePull(double inD, double inLo, double inH, const Fn& inF) {
-  const double lo = std::max(inLo, inD);
-  constexpr int kSteps = 400;
-  double sum = 0.0;
-  for (int k = 0; k < kSteps; ++k) {
-    const double r = lo + (inH - lo) * (k + 0.5) / kSteps;
-    sum += inF(r) * r * r * (1.0 - inD * inD / (r * r)) * (inH - lo) / kSteps;
-  }
-  return std::numbers::pi * sum;
-}
 
 /// Akinci's adhesion kernel A(r).
 double adhesionKernel(double inR, double inH) {
@@ -52,33 +39,18 @@ double cohesionKernel(double inR, double inH) {
   return 32.0 / (std::numbers::pi * inH * inH * inH) * shape;
 }
 
-/// G(d) on [0, h] (dimensionless: A ~ 1 / h^3).
-class AdhesionTable {
- public:
-  explicit AdhesionTable(float inH) : m_h(inH) {
-    const double h = inH;
-    m_g.resize(kSamples + 1);
-    for (int s = 0; s <= kSamples; ++s) {
-      m_g[s] = static_cast<float>(halfSpacePull(h * s / kSamples, 0.5 * h, h, [&](double inR) { return adhesionKernel(inR, h); }));
-    }
-  }
-  float at(float inD) const {
-    const float t = std::clamp(inD / m_h, 0.0f, 1.0f) * kSamples;
-    const int k = std::min(static_cast<int>(t), kSamples - 1);
-    const float f = t - k;
-    return m_g[k] + f * (m_g[k + 1] - m_g[k]);
-  }
-
- private:
-  static constexpr int kSamples = 256;
-  float m_h;
-  std::vector<float> m_g;
-};
+/// G(d) on [0, h]: the half-space's pull through A, which acts from h / 2 (dimensionless: A ~ 1 / h^3).
+DistanceTable adhesionPull(float inH) {
+  const double h = inH;
+  return DistanceTable::sample(inH, [&](double inD) {
+    return halfSpacePull(inD, 0.5 * h, h, [&](double inR) { return adhesionKernel(inR, h); });
+  });
+}
 
 class AdhesionAkinci2013 final : public Effect {
  public:
   AdhesionAkinci2013(const SurfaceTensionAkinci2013& inTension, const EffectSetup& inSetup)
-      : m_table(inSetup.h), m_store(inSetup.store) {
+      : m_table(adhesionPull(inSetup.h)), m_store(inSetup.store) {
     // beta = 1: at the rest distance s / 2 the wall pulls as hard as fluid in its place would by cohesion.
     const double h = inSetup.h, d = 0.5 * inSetup.scene.fluid.spacing;
     const double fluidPull = halfSpacePull(d, 0.0, h, [&](double inR) { return cohesionKernel(inR, h); });
@@ -120,7 +92,7 @@ class AdhesionAkinci2013 final : public Effect {
   }
 
  private:
-  AdhesionTable m_table;
+  DistanceTable m_table;  ///< adhesionPull
   ParticleStore& m_store;
   std::vector<float> m_pull;  ///< per collider: beta gamma rho0 [m / s^2 per unit G]
   uint32_t m_wets = 0;        ///< the colliders with a pull, as bits of the column "wall_near"

@@ -13,9 +13,11 @@
 // (the cap of radius r beyond the plane has area 2 pi r (r - d)); between 0 and 1 the term is scaled
 // (partial slip). At 0 (the default) the walls are free-slip for the viscosity, and a dam break's front runs 8-10 % ahead of Martin & Moyce (PROFILING.md).
 #include <algorithm>
+#include <numbers>
 #include <vector>
 
 #include "colliders/collider.h"
+#include "colliders/distance_table.h"
 
 #include "effects/effect.h"
 #include "effects/velocity_difference.h"
@@ -23,38 +25,16 @@
 namespace sph {
 namespace {
 
-/// L(d) on [0, h], tabulated.
-class WallLaplacian {
- public:
-  explicit WallLaplacian(float inH) : m_h(inH), m_l(kSamples + 1) {
-    const double h = inH;
-    for (int k = 0; k <= kSamples; ++k) {
-      const double d = h * k / kSamples;
-      constexpr int kSteps = 400;
-      double sum = 0.0;
-      for (int q = 0; q < kSteps; ++q) {
-        const double r = d + (h - d) * (q + 0.5) / kSteps;
-        sum += (h - r) * r * (r - d) * (h - d) / kSteps;
-      }
-      m_l[k] = static_cast<float>(90.0 / (h * h * h * h * h * h) * sum);
-    }
-  }
-  float at(float inD) const {
-    const float t = std::clamp(inD / m_h, 0.0f, 1.0f) * kSamples;
-    const int k = std::min(static_cast<int>(t), kSamples - 1);
-    return m_l[k] + (t - k) * (m_l[k + 1] - m_l[k]);
-  }
-
- private:
-  static constexpr int kSamples = 256;
-  float m_h;
-  std::vector<float> m_l;
-};
+/// L(d) on [0, h]: the viscosity Laplacian's integral over the solid half-space behind a wall.
+DistanceTable wallLaplacian(float inH) {
+  const double h = inH, k = 45.0 / (std::numbers::pi * h * h * h * h * h * h);
+  return DistanceTable::sample(inH, [&](double inD) { return halfSpaceVolume(inD, 0.0, h, [&](double inR) { return k * (h - inR); }); });
+}
 
 class ViscosityMuller2003 final : public Effect {
  public:
   ViscosityMuller2003(float inNu, float inWalls, const EffectSetup& inSetup)
-      : m_nu(inNu), m_walls(inWalls), m_wallLaplacian(inSetup.h), m_store(inSetup.store) {}
+      : m_nu(inNu), m_walls(inWalls), m_wallLaplacian(wallLaplacian(inSetup.h)), m_store(inSetup.store) {}
   const char* type() const override { return "viscosity"; }
   EffectStage stage() const override { return EffectStage::Forces; }
   float maxTimeStep(float inH) const override { return m_nu > 0.0f ? 0.125f * inH * inH / m_nu : 1e30f; }
@@ -99,8 +79,9 @@ class ViscosityMuller2003 final : public Effect {
           float d[5];
           Vec3 n[5];
           const int count = p.walls(x.x, x.y, x.z, h, d, n);
-          for (int k = 0; k < count; ++k)
-            if (d[k] < h) a = a + (p.velocityAt(x) - vi) * m_wallLaplacian.at(std::max(d[k], 0.0f));
+          float l = 0.0f;
+          for (int k = 0; k < count; ++k) l += m_wallLaplacian.at(std::max(d[k], 0.0f));
+          a = a + (p.velocityAt(x) - vi) * l;
         }
         v.ax[i] += nu * a.x;
         v.ay[i] += nu * a.y;
@@ -111,7 +92,7 @@ class ViscosityMuller2003 final : public Effect {
 
   float m_nu;
   float m_walls;  ///< 1: no-slip walls, 0: free-slip, between: the wall term scaled (partial slip)
-  WallLaplacian m_wallLaplacian;
+  DistanceTable m_wallLaplacian;
   ParticleStore& m_store;
 };
 
