@@ -43,32 +43,30 @@ class DistanceTable {
   std::vector<float> m_t;
 };
 
+/// int_lo^hi g(r) dr by the midpoint rule on 400 intervals.
+template <class Fn>
+double integrateRadius(double inLo, double inHi, const Fn& inG) {
+  constexpr int kSteps = 400;
+  double sum = 0.0;
+  for (int k = 0; k < kSteps; ++k) sum += inG(inLo + (inHi - inLo) * (k + 0.5) / kSteps) * (inHi - inLo) / kSteps;
+  return sum;
+}
+
 /// int over the solid half-space at distance d of f(|y|) dy = 2 pi int_max(lo, d)^h f(r) r (r - d) dr
 /// (the cap of the sphere of radius r beyond the plane has area 2 pi r (r - d)).
 template <class Fn>
 double halfSpaceVolume(double inD, double inLo, double inH, const Fn& inF) {
-  const double lo = std::max(inLo, inD);
-  constexpr int kSteps = 400;
-  double sum = 0.0;
-  for (int k = 0; k < kSteps; ++k) {
-    const double r = lo + (inH - lo) * (k + 0.5) / kSteps;
-    sum += inF(r) * r * (r - inD) * (inH - lo) / kSteps;
-  }
-  return 2.0 * std::numbers::pi * sum;
+  return 2.0 * std::numbers::pi *
+         integrateRadius(std::max(inLo, inD), inH, [&](double inR) { return inF(inR) * inR * (inR - inD); });
 }
 
 /// Its component along the wall's normal, int f(|y|) y_n / |y| dy = pi int_max(lo, d)^h f(r) r^2
 /// (1 - d^2 / r^2) dr: the pull of the half-space through a radial force kernel f.
 template <class Fn>
 double halfSpacePull(double inD, double inLo, double inH, const Fn& inF) {
-  const double lo = std::max(inLo, inD);
-  constexpr int kSteps = 400;
-  double sum = 0.0;
-  for (int k = 0; k < kSteps; ++k) {
-    const double r = lo + (inH - lo) * (k + 0.5) / kSteps;
-    sum += inF(r) * r * r * (1.0 - inD * inD / (r * r)) * (inH - lo) / kSteps;
-  }
-  return std::numbers::pi * sum;
+  return std::numbers::pi * integrateRadius(std::max(inLo, inD), inH, [&](double inR) {
+           return inF(inR) * inR * inR * (1.0 - inD * inD / (inR * inR));
+         });
 }
 
 }  // namespace sph
