@@ -4,7 +4,7 @@
 // the cup (inside its inner radius, below its rim), steps, mean step, and ms per step by stage. The
 // variant pair_lists:0 runs DFSPH's iterations by walking the cells, for the before/after; air:0 leaves
 // out the heat and steam effects the scene lists, so the difference is what the hot tea's air costs;
-// tension:1 adds surface_tension and adhesion after the viscosity, for what they would cost the pour.
+// tension:0 leaves out the surface_tension and adhesion it lists, so the difference is what they cost.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -30,11 +30,9 @@ void BM_Pour(benchmark::State& ioState) {
   scene.value().solver.pairLists = ioState.range(0) != 0;
   if (ioState.range(1) == 0)
     std::erase_if(scene.value().effects, [](const EffectDesc& inE) { return inE.type == "heat" || inE.type == "steam"; });
-  if (ioState.range(2) != 0) {
-    auto& e = scene.value().effects;
-    const auto at = std::find_if(e.begin(), e.end(), [](const EffectDesc& inE) { return inE.type != "viscosity"; });
-    e.insert(e.insert(at, {"surface_tension", {}}) + 1, {"adhesion", {}});
-  }
+  if (ioState.range(2) == 0)
+    std::erase_if(scene.value().effects,
+                  [](const EffectDesc& inE) { return inE.type == "surface_tension" || inE.type == "adhesion"; });
   double wall = 0, simulated = 0;
   uint32_t inCup = 0, spilled = 0, particles = 0;
   double densityIterations = 0, divergenceIterations = 0;
@@ -83,10 +81,10 @@ void BM_Pour(benchmark::State& ioState) {
 }
 
 BENCHMARK(BM_Pour)
-    ->Args({1, 1, 0})
-    ->Args({1, 0, 0})
-    ->Args({0, 1, 0})
     ->Args({1, 1, 1})
+    ->Args({1, 0, 1})
+    ->Args({0, 1, 1})
+    ->Args({1, 1, 0})
     ->ArgNames({"pair_lists", "air", "tension"})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
