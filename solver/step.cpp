@@ -12,7 +12,8 @@
 //   7. integrate         v += dt a
 //   8. velocity effects  e.g. XSPH
 //   9. integrate         x += dt v
-//  10. collide           project out of solids, restitution and friction          (colliders/collide.h)
+//  10. collide           project out of solids (moving ones posed for the step's end), restitution and
+//                        friction                                                 (colliders/collide.h)
 //  11. emit              emitters add the fluid that left them during the step
 //
 // DFSPH (Bender & Koschier 2017, Algorithm 2, with the divergence solve moved to the top of the next
@@ -81,7 +82,10 @@ void World::Impl::sortByCell() {
 
 WallSet World::Impl::wallSet() {
   WallSet w{&m_prims, &m_wallTable, m_scene.fluid.restDensity, m_h, m_store.floats(m_clearance)};
-  if (m_nearSolids) w.nearSolids = m_store.uints(*m_nearSolids);
+  if (m_wantNearWalls) {
+    m_nearWalls.resize(m_store.size());
+    w.nearWalls = m_nearWalls.data();
+  }
   return w;
 }
 
@@ -111,7 +115,8 @@ void World::Impl::computeForcesPass() {
 
 void World::Impl::applyForceEffects(const NeighbourSource& inNeighbours, bool inSkipFused) {
   const FluidView v = view();
-  const EffectContext ctx{m_pool, v, m_scene.fluid.kernel, m_h, 0.0f, inNeighbours, m_time, m_prims, m_wallTable};
+  const EffectContext ctx{m_pool,  v,       m_scene.fluid.kernel, m_h, 0.0f, inNeighbours, m_time, m_prims, m_wallTable,
+                          m_wantNearWalls ? m_nearWalls.data() : nullptr};
   for (std::size_t k = 0; k < m_effects.size(); ++k) {
     const Effect& e = *m_effects[k];
     if (!m_effectOn[k] || e.stage() != EffectStage::Forces) continue;
@@ -132,8 +137,14 @@ void World::Impl::applyVelocityEffects(float inDt) {
 
 void World::Impl::collidePass(float inDt, StepStatus& ioStatus) {
   const FluidView v = view();
-  // The density pass of this step wrote every particle's wall clearance (no particle was added since).
-  const CollideResult c = collide(m_pool, m_prims, 0.5f * m_scene.fluid.spacing, inDt, v, m_store.floats(m_clearance));
+  // Contacts against the moving bodies where the step leaves them: against the start's pose, the next
+  // step's turn moved the pot's wall into the particles it had just cleared, and the closest came within
+  // 1.0 mm (0.4 s) of it in the pour, where every particle should end the step s / 2 clear.
+  const float solidMove = poseBodiesMeasured(m_time + inDt);
+  // The density pass of this step wrote every particle's wall clearance (no particle was added since),
+  // against the solids' poses before that move.
+  const CollideResult c =
+      collide(m_pool, m_prims, 0.5f * m_scene.fluid.spacing, inDt, v, m_store.floats(m_clearance), solidMove);
   ioStatus.projected = c.projected;
   ioStatus.nonFinite = c.nonFinite;
   ioStatus.crossed = c.crossed;
@@ -230,6 +241,23 @@ StepStatus World::Impl::step(float inMaxDt) {
 void World::Impl::poseBodies(double inT) {
   for (std::size_t k = 0; k < m_prims.size() && k < m_scene.colliders.size(); ++k)
     movePrimitive(m_prims[k], m_scene.colliders[k], inT);
+}
+
+float World::Impl::poseBodiesMeasured(double inT) {
+  float moved = 0.0f;
+  for (std::size_t k = 0; k < m_prims.size() && k < m_scene.colliders.size(); ++k) {
+    Primitive& p = m_prims[k];
+    if (p.kind != Primitive::Kind::Mesh || !m_scene.colliders[k].motion.active()) continue;
+    // A rigid motion moves no point of the field's box farther than its farthest corner.
+    const Primitive before = p;
+    movePrimitive(p, m_scene.colliders[k], inT);
+    const Vec3 lo = p.mesh->lo(), hi = p.mesh->hi();
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 q{c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z};
+      moved = std::max(moved, length((p.origin + p.toWorld(q)) - (before.origin + before.toWorld(q))));
+    }
+  }
+  return moved;
 }
 
 void World::Impl::emitPass(float inDt) {

@@ -188,8 +188,7 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
   if (!errors.empty()) return errors;
   w.m_effectOn.assign(w.m_effects.size(), 1);
   for (const auto& e : w.m_effects)
-    if (e->needs().nearSolids && !w.m_nearSolids)
-      w.m_nearSolids = w.m_store.addColumn("wall_near", ColumnKind::Uint, Persistence::Scratch);
+    w.m_wantNearWalls = w.m_wantNearWalls || e->needs().nearWalls;
   // Moving bodies at their t = 0 pose, for blocks clear of walls. The mass puts the lattice at rest
   // density under the scene's kernel (see latticeSum).
   w.poseBodies(0.0);

@@ -40,6 +40,8 @@ class World::Impl {
   float chooseSpeedOfSound(float inTopZ, float inLowZ, float inMaxV) const;
   /// Moving colliders take their pose for time t.
   void poseBodies(double inT);
+  /// Poses the moving bodies for t and returns how far any point of their fields moved (0 when none moves).
+  float poseBodiesMeasured(double inT);
 
   SceneDesc m_scene;
   TaskPool m_pool;
@@ -54,7 +56,8 @@ class World::Impl {
   uint32_t m_nextId = 0;
   ColumnId m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz;
   ColumnId m_clearance;  ///< wall clearance at the density pass, for collide's skip (scratch, per step)
-  std::optional<ColumnId> m_nearSolids;  ///< which solids are within h, when an effect needs it (scratch)
+  bool m_wantNearWalls = false;         ///< an effect reads the wall pieces near each particle
+  std::vector<NearWalls> m_nearWalls;   ///< those pieces, per particle of the step's density pass
   float m_h = 0, m_cs = 0, m_tait = 0, m_lastDt = 0;
   double m_time = 0;
   uint64_t m_steps = 0;

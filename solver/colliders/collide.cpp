@@ -171,7 +171,7 @@ bool projectOut(const FluidView& ioV, uint32_t inI, const std::vector<Primitive>
 }  // namespace
 
 CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPrims, float inRadius, float inDt,
-                      const FluidView& ioV, const float* inClearance) {
+                      const FluidView& ioV, const float* inClearance, float inSolidMove) {
   constexpr uint32_t kBlock = 512;
   // A particle's distance to any solid falls by at most lipschitz * |move| + jump over the step's move
   // |x_end - x_start| = dt |v| (the positions moved only by integratePosition since the density pass).
@@ -186,8 +186,8 @@ CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPr
         continue;
       }
       if (inClearance) {
-        // Clear of every wall after the whole move.
-        const float move = inDt * length(velocityOf(ioV, i));
+        // Clear of every wall after the whole move, its own and the solids'.
+        const float move = inDt * length(velocityOf(ioV, i)) + inSolidMove;
         if (inClearance[i] - lipschitz * move * 1.001f - jump - roundingMargin(positionOf(ioV, i), inRadius) > inRadius)
           continue;
       }

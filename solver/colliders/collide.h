@@ -26,7 +26,9 @@ struct CollideResult {
 /// particle that entered a solid during the step of inDt is first moved back along its path.
 /// inClearance (or null): each particle's wall clearance where the step began (the density pass's), so
 /// that a particle whose move of inDt |v| cannot have brought it within inRadius of a solid is skipped.
+/// inSolidMove: how far any point of a solid moved since that clearance was measured (the moving bodies
+/// are posed for the step's end before collide, so they are where the next step's density meets them).
 CollideResult collide(const TaskPool& inPool, const std::vector<Primitive>& inPrims, float inRadius, float inDt,
-                      const FluidView& ioV, const float* inClearance = nullptr);
+                      const FluidView& ioV, const float* inClearance = nullptr, float inSolidMove = 0.0f);
 
 }  // namespace sph

@@ -50,39 +50,39 @@ DistanceTable adhesionPull(float inH) {
 class AdhesionAkinci2013 final : public Effect {
  public:
   AdhesionAkinci2013(const SurfaceTensionAkinci2013& inTension, const EffectSetup& inSetup)
-      : m_table(adhesionPull(inSetup.h)), m_store(inSetup.store) {
+      : m_table(adhesionPull(inSetup.h)) {
     // beta = 1: at the rest distance s / 2 the wall pulls as hard as fluid in its place would by cohesion.
     const double h = inSetup.h, d = 0.5 * inSetup.scene.fluid.spacing;
     const double fluidPull = halfSpacePull(d, 0.0, h, [&](double inR) { return cohesionKernel(inR, h); });
     const float scale = static_cast<float>(inTension.gamma() * inSetup.scene.fluid.restDensity * fluidPull / m_table.at(float(d)));
     for (const ColliderDesc& c : inSetup.scene.colliders) {
-      if (c.adhesion > 0.0f) m_wets |= 1u << std::min<std::size_t>(m_pull.size(), 31);
+      m_wets += c.adhesion > 0.0f ? 1u : 0u;
       m_pull.push_back(scale * c.adhesion);
     }
   }
   const char* type() const override { return "adhesion"; }
   EffectStage stage() const override { return EffectStage::Forces; }
-  EffectNeeds needs() const override { return {.nearSolids = true}; }
+  EffectNeeds needs() const override { return {.nearWalls = true}; }
 
   void apply(const EffectContext& inCtx) override {
     const FluidView& v = inCtx.view;
-    const auto nearCol = m_store.findColumn("wall_near");
-    if (!nearCol || v.n == 0) return;
-    const uint32_t* nearSolids = m_store.uints(*nearCol);
+    if (!inCtx.nearWalls || v.n == 0 || m_wets == 0) return;
     const float h = inCtx.h;
     inCtx.pool.parallelFor(v.n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
       for (uint32_t i = inBegin; i < inEnd; ++i) {
-        // The density pass marked the solids within h of each particle: most particles are far from all.
-        const uint32_t mask = nearSolids[i] & m_wets;
-        if (mask == 0) continue;
+        // The density pass kept the wall pieces within h of each particle: most particles have none.
         Vec3 a{0, 0, 0};
-        for (std::size_t b = 0; b < inCtx.prims.size() && b < m_pull.size(); ++b) {
-          if (!(mask >> std::min<std::size_t>(b, 31) & 1u) || m_pull[b] <= 0.0f) continue;
-          float d[5];
-          Vec3 n[5];
-          const int count = inCtx.prims[b].walls(v.x[i], v.y[i], v.z[i], h, d, n);
-          for (int k = 0; k < count; ++k)
-            if (d[k] < h) a = a - n[k] * (m_pull[b] * m_table.at(std::max(d[k], 0.0f)));
+        const auto pull = [&](std::size_t inSolid, float inD, Vec3 inN) {
+          if (inSolid < m_pull.size() && m_pull[inSolid] > 0.0f) a = a - inN * (m_pull[inSolid] * m_table.at(std::max(inD, 0.0f)));
+        };
+        if (!inCtx.nearWalls[i].forEach(pull)) {
+          for (std::size_t b = 0; b < inCtx.prims.size() && b < m_pull.size(); ++b) {
+            float d[5];
+            Vec3 n[5];
+            const int count = inCtx.prims[b].walls(v.x[i], v.y[i], v.z[i], h, d, n);
+            for (int k = 0; k < count; ++k)
+              if (d[k] < h) pull(b, d[k], n[k]);
+          }
         }
         v.ax[i] += a.x;
         v.ay[i] += a.y;
@@ -93,9 +93,8 @@ class AdhesionAkinci2013 final : public Effect {
 
  private:
   DistanceTable m_table;  ///< adhesionPull
-  ParticleStore& m_store;
   std::vector<float> m_pull;  ///< per collider: beta gamma rho0 [m / s^2 per unit G]
-  uint32_t m_wets = 0;        ///< the colliders with a pull, as bits of the column "wall_near"
+  uint32_t m_wets = 0;        ///< how many colliders pull
 };
 
 }  // namespace

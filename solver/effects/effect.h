@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "colliders/near_walls.h"
 #include "core/parallel.h"
 #include "grid/pair_list.h"
 #include "sph/result.h"
@@ -42,6 +43,9 @@ struct EffectContext {
   double time;                 ///< simulated time at the start of the step [s]
   const std::vector<Primitive>& prims;  ///< the solids, posed for the start of the step (collider k is prims[k])
   const WallKernelTable& wallTable;     ///< the walls' kernel fraction (empty without solids)
+  /// Per particle, the wall pieces within h as this step's density pass found them (EffectNeeds::
+  /// nearWalls; null unless an effect asks, and outside the forces stage).
+  const NearWalls* nearWalls = nullptr;
 };
 
 /// What an effect may read when it is created.
@@ -63,10 +67,9 @@ struct EffectNeeds {
   /// 2003 eq. 22) with this nu, so a neighbour pass that the step runs anyway may add it in place of apply()
   /// (the sum is the same up to rounding).
   float viscosityNu = 0.0f;
-  /// Which solids lie within h of each particle: the density pass, which finds every wall piece near a
-  /// particle anyway, then writes the column "wall_near" (bit min(b, 31) set: solid b, or one of 31 and
-  /// beyond), so the effect asks only those solids for their walls.
-  bool nearSolids = false;
+  /// The wall pieces within h of each particle: the density pass, which samples every solid anyway, then
+  /// keeps them (EffectContext::nearWalls), so a force effect does not sample the solids again.
+  bool nearWalls = false;
   /// Sums over the pair list's G_ij = m_j grad W_ij at its distances |x_ij| (a DFSPH step): the list then
   /// stores them (PairBlock::r).
   bool pairDistances = false;

@@ -34,12 +34,12 @@ DistanceTable wallLaplacian(float inH) {
 class ViscosityMuller2003 final : public Effect {
  public:
   ViscosityMuller2003(float inNu, float inWalls, const EffectSetup& inSetup)
-      : m_nu(inNu), m_walls(inWalls), m_wallLaplacian(wallLaplacian(inSetup.h)), m_store(inSetup.store) {}
+      : m_nu(inNu), m_walls(inWalls), m_wallLaplacian(wallLaplacian(inSetup.h)) {}
   const char* type() const override { return "viscosity"; }
   EffectStage stage() const override { return EffectStage::Forces; }
   float maxTimeStep(float inH) const override { return m_nu > 0.0f ? 0.125f * inH * inH / m_nu : 1e30f; }
   EffectNeeds needs() const override {
-    return {.neighbourVelocities = true, .viscosityNu = m_nu, .nearSolids = m_walls > 0.0f};
+    return {.neighbourVelocities = true, .viscosityNu = m_nu, .nearWalls = m_walls > 0.0f};
   }
   void applyBeyondFused(const EffectContext& inCtx) override {
     if (m_walls > 0.0f) applyWalls(inCtx);
@@ -64,24 +64,25 @@ class ViscosityMuller2003 final : public Effect {
   /// nu L(d) (v_wall - v_i) for each wall piece within h, over the solids the density pass marked.
   void applyWalls(const EffectContext& inCtx) const {
     const FluidView& v = inCtx.view;
-    const auto nearCol = m_store.findColumn("wall_near");
-    if (!nearCol || v.n == 0) return;
-    const uint32_t* nearSolids = m_store.uints(*nearCol);
+    if (!inCtx.nearWalls || v.n == 0) return;
     const float h = inCtx.h, nu = m_nu * m_walls;
     inCtx.pool.parallelFor(v.n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
       for (uint32_t i = inBegin; i < inEnd; ++i) {
-        if (nearSolids[i] == 0) continue;
+        const NearWalls& near = inCtx.nearWalls[i];
+        if (near.count == 0) continue;
         const Vec3 x{v.x[i], v.y[i], v.z[i]}, vi{v.vx[i], v.vy[i], v.vz[i]};
         Vec3 a{0, 0, 0};
-        for (std::size_t b = 0; b < inCtx.prims.size(); ++b) {
-          if (!(nearSolids[i] >> std::min<std::size_t>(b, 31) & 1u)) continue;
-          const Primitive& p = inCtx.prims[b];
-          float d[5];
-          Vec3 n[5];
-          const int count = p.walls(x.x, x.y, x.z, h, d, n);
-          float l = 0.0f;
-          for (int k = 0; k < count; ++k) l += m_wallLaplacian.at(std::max(d[k], 0.0f));
-          a = a + (p.velocityAt(x) - vi) * l;
+        const auto drag = [&](std::size_t inSolid, float inD, Vec3) {
+          a = a + (inCtx.prims[inSolid].velocityAt(x) - vi) * m_wallLaplacian.at(std::max(inD, 0.0f));
+        };
+        if (!near.forEach(drag)) {
+          for (std::size_t b = 0; b < inCtx.prims.size(); ++b) {
+            float d[5];
+            Vec3 n[5];
+            const int count = inCtx.prims[b].walls(x.x, x.y, x.z, h, d, n);
+            for (int k = 0; k < count; ++k)
+              if (d[k] < h) drag(b, d[k], n[k]);
+          }
         }
         v.ax[i] += nu * a.x;
         v.ay[i] += nu * a.y;
@@ -93,7 +94,6 @@ class ViscosityMuller2003 final : public Effect {
   float m_nu;
   float m_walls;  ///< 1: no-slip walls, 0: free-slip, between: the wall term scaled (partial slip)
   DistanceTable m_wallLaplacian;
-  ParticleStore& m_store;
 };
 
 }  // namespace

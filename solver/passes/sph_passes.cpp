@@ -15,10 +15,9 @@ void computeDensity(const TaskPool& inPool, const CellGrid& inGrid, const K& inK
   auto finish = [&](uint32_t inI, F inSum) {
     Vec3 grad;
     float clearance;
-    uint32_t nearSolids;
-    const float phi = wallTerm(inWalls, ioV.x[inI], ioV.y[inI], ioV.z[inI], grad, clearance, nearSolids);
+    const float phi = wallTerm(inWalls, ioV.x[inI], ioV.y[inI], ioV.z[inI], grad, clearance,
+                               inWalls.nearWalls ? inWalls.nearWalls + inI : nullptr);
     if (inWalls.clearance) inWalls.clearance[inI] = clearance;
-    if (inWalls.nearSolids) inWalls.nearSolids[inI] = nearSolids;
     ioV.rho[inI] = simd::reduceAdd(inSum) + inWalls.rho0 * phi;
     ioV.wgx[inI] = grad.x;
     ioV.wgy[inI] = grad.y;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "colliders/collider.h"
+#include "colliders/near_walls.h"
 #include "core/parallel.h"
 #include "grid/cell_grid.h"
 #include "passes/fluid_view.h"
@@ -31,7 +32,7 @@ struct WallSet {
   float rho0 = 1000.0f;
   float h = 0.0f;
   float* clearance = nullptr;  ///< when set, the density pass writes each particle's wall clearance
-  uint32_t* nearSolids = nullptr;  ///< when set, it writes which solids are within h (EffectNeeds::nearSolids)
+  NearWalls* nearWalls = nullptr;  ///< when set, it writes each particle's wall pieces within h (EffectNeeds::nearWalls)
 };
 
 template <class F, class K>

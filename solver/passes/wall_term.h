@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "colliders/near_walls.h"
 #include "passes/sph_passes.h"
 
 namespace sph {
@@ -14,12 +15,12 @@ namespace sph {
 /// outClearance: the distance to the nearest solid (to the nearest of the open box's inner faces inside
 /// it), 1e30 without solids; collide uses it to skip particles that cannot have reached a wall. Beyond h
 /// it may be a lower bound (a mesh's block bound, Primitive::walls), which is all collide needs.
-/// outNear: bit min(b, 31) set for each solid b with a piece within h.
+/// outNear (or null): the pieces within h (NearWalls).
 inline float wallTerm(const WallSet& inWalls, float inX, float inY, float inZ, Vec3& outGrad, float& outClearance,
-                      uint32_t& outNear) {
+                      NearWalls* outNear = nullptr) {
   outGrad = {0, 0, 0};
   outClearance = 1e30f;
-  outNear = 0;
+  if (outNear) outNear->count = 0;
   if (inWalls.prims == nullptr) return 0.0f;
   constexpr int kMaxNear = 16;
   float phis[kMaxNear];
@@ -33,7 +34,14 @@ inline float wallTerm(const WallSet& inWalls, float inX, float inY, float inZ, V
     for (int k = 0; k < count; ++k) {
       outClearance = std::min(outClearance, d[k]);
       if (d[k] >= inWalls.h) continue;
-      outNear |= 1u << std::min<std::size_t>(b, 31);
+      if (outNear && outNear->count != NearWalls::kOverflow) {
+        if (outNear->count == NearWalls::kMax || b >= NearWalls::kOverflow) {
+          outNear->count = NearWalls::kOverflow;
+        } else {
+          const int at = outNear->count++;
+          outNear->solid[at] = static_cast<uint8_t>(b), outNear->d[at] = d[k], outNear->n[at] = n[k];
+        }
+      }
       if (near == kMaxNear) continue;
       const float dc = std::max(d[k], 0.0f);
       phis[near] = inWalls.table->phi(dc);

@@ -48,10 +48,9 @@ void DfsphSolver::computeDensityAndFactor(const DfsphContext& inCtx, ParticleSto
   auto wall = [&](uint32_t inI, Vec3& outGrad) {
     Vec3 grad;
     float clearance;
-    uint32_t nearSolids;
-    const float phi = wallTerm(walls, v.x[inI], v.y[inI], v.z[inI], grad, clearance, nearSolids);
+    const float phi = wallTerm(walls, v.x[inI], v.y[inI], v.z[inI], grad, clearance,
+                               walls.nearWalls ? walls.nearWalls + inI : nullptr);
     if (walls.clearance) walls.clearance[inI] = clearance;
-    if (walls.nearSolids) walls.nearSolids[inI] = nearSolids;
     v.wgx[inI] = grad.x;
     v.wgy[inI] = grad.y;
     v.wgz[inI] = grad.z;
