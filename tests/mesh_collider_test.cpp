@@ -390,8 +390,7 @@ TEST(MeshCollider, CollideSkipsOnlyParticlesItWouldLeaveAlone) {
     const float x = ux(rng), y = ux(rng), z = uz(rng);
     float c;
     Vec3 g;
-    uint32_t nearSolids;
-    wallTerm(walls, x, y, z, g, c, nearSolids);
+    wallTerm(walls, x, y, z, g, c);
     if (c < 0.5f * s) continue;  // the last step's collide left every particle s/2 clear
     cols[0][i] = x, cols[1][i] = y, cols[2][i] = z, clearance[i] = c;
     cols[3][i] = uv(rng), cols[4][i] = uv(rng), cols[5][i] = uv(rng);
