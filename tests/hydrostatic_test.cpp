@@ -1,0 +1,147 @@
+// The still tank (scenes/hydrostatic_tank.json: 40 cm of water at 2 cm in a 40 cm box, 8 000 particles)
+// after 3 s under both solvers. The pressure is read against a line fitted through the interior's
+// pressures (deeper than 2 h, farther than h from the floor and the side walls), which needs no guess
+// of where a rough free surface lies:
+//
+//   gradient     the line's slope over rho0 g (hydrostatics: 1, or the compression's share above it)
+//   zero         where the line reaches p = 0, against the top layer's mean height: within a spacing
+//   per particle |p - line| / line: rms and worst
+//   slabs        each horizontal slab of one spacing: |mean p / mean line - 1|
+//
+// plus the solver's own compression, mean and largest. The bounds are PROFILING.md's figures for this tank
+// ("Hydrostatics") with a margin: they hold what the solvers do today. WCSPH's pressure is the Tait
+// equation's reading of a density that varies by parts in ten thousand from particle to particle; DFSPH's
+// is the Jacobi solve's sum of increments, right on average and far from it per particle.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "io/scene_loader.h"
+#include "physics_checks.h"
+
+namespace sph {
+namespace {
+
+struct Hydrostatics {
+  double solverCompression = 0, maxCompression = 0;  ///< the solver's own (rho - rho0) / rho0: mean, largest
+  double gradient = 0;   ///< the pressure's fitted slope -dp/dz over rho0 g
+  double surfaceGap = 0; ///< where the fitted pressure is zero, above the top layer's mean height, in spacings
+  double rms = 0, worst = 0;  ///< per particle, |p - the fit| over the fit
+  double slabWorst = 0;       ///< per slab of one spacing, |mean p - the fit's mean| over the fit's mean
+  double kinetic = 0;         ///< J
+};
+
+Hydrostatics measureStillTank(SolverType inSolver) {
+  auto scene = loadScene(SPH_SCENES_DIR "/hydrostatic_tank.json");
+  EXPECT_TRUE(scene.ok()) << scene.message();
+  scene.value().solver.type = inSolver;
+  auto w = test::make(scene.value());
+  const uint32_t n = w->particles().size();
+  const double budget = test::energyBudget(*w, 0.0f);
+  for (int frame = 1; frame <= 30; ++frame) {
+    w->advanceTo(frame * 0.1);
+    test::expectSane(*w, n, budget, inSolver == SolverType::Dfsph ? 0.01 : 1e-5);
+  }
+  const ParticleStore& p = w->particles();
+  const float *x = p.floats(ParticleStore::kPosX), *y = p.floats(ParticleStore::kPosY), *z = p.floats(ParticleStore::kPosZ);
+  const float *pr = p.floats(ParticleStore::kPressure), *rho = p.floats(ParticleStore::kDensity);
+  const double s = scene.value().fluid.spacing, h = w->supportRadius(), rho0 = scene.value().fluid.restDensity;
+  const double g = 9.81, side = 0.4;  // the box's inner width
+  Hydrostatics out;
+  out.kinetic = w->stats().kineticEnergy;
+  double top = 0, solver = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    top = std::max<double>(top, z[i]);
+    const double c = rho[i] / rho0 - 1.0;
+    solver += c;
+    out.maxCompression = std::max(out.maxCompression, c);
+  }
+  out.solverCompression = solver / n;
+  double layer = 0;
+  int inLayer = 0;
+  for (uint32_t i = 0; i < n; ++i)
+    if (z[i] > top - 0.5 * s) layer += z[i], ++inLayer;
+  // The interior: deeper than 2 h below the top, farther than h from the floor and the side walls.
+  std::vector<uint32_t> inner;
+  for (uint32_t i = 0; i < n; ++i)
+    if (z[i] < top - 2 * h && z[i] > h && x[i] > h && x[i] < side - h && y[i] > h && y[i] < side - h) inner.push_back(i);
+  // p = c0 - c1 z by least squares.
+  double sz = 0, sp = 0, szz = 0, szp = 0;
+  for (uint32_t i : inner) sz += z[i], sp += pr[i], szz += double(z[i]) * z[i], szp += double(z[i]) * pr[i];
+  const double m = double(inner.size()), c1 = -(m * szp - sz * sp) / (m * szz - sz * sz), c0 = (sp + c1 * sz) / m;
+  out.gradient = c1 / (rho0 * g);
+  out.surfaceGap = (c0 / c1 - layer / inLayer) / s;
+  double se = 0;
+  std::vector<double> slabP(64, 0.0), slabFit(64, 0.0);
+  for (uint32_t i : inner) {
+    const double fit = c0 - c1 * z[i], e = (pr[i] - fit) / fit;
+    se += e * e;
+    out.worst = std::max(out.worst, std::abs(e));
+    const int k = std::clamp(static_cast<int>(z[i] / s), 0, 63);
+    slabP[k] += pr[i], slabFit[k] += fit;
+  }
+  out.rms = std::sqrt(se / m);
+  for (int k = 0; k < 64; ++k)
+    if (slabFit[k] > 0) out.slabWorst = std::max(out.slabWorst, std::abs(slabP[k] / slabFit[k] - 1.0));
+  std::printf("%s still tank: compression mean %.3f %%, max %.3f %%; pressure gradient %.4f of rho0 g, zero %.2f s above "
+              "the top layer; per particle rms %.3f, worst %.3f; slabs within %.3f; kinetic %.2e J\n",
+              inSolver == SolverType::Dfsph ? "DFSPH" : "WCSPH", 100 * out.solverCompression, 100 * out.maxCompression,
+              out.gradient, out.surfaceGap, out.rms, out.worst, out.slabWorst, out.kinetic);
+  return out;
+}
+
+// Measured: compression 0.256 % mean, 0.674 % at most; gradient 1.018 (0.26 % of it the compression);
+// zero 0.79 s above the top layer; per particle 6.2 % rms, 33 % at worst; slabs within 1.7 %.
+TEST(HydrostaticHeavy, WcsphStillTankHoldsItsPressure) {
+  const Hydrostatics r = measureStillTank(SolverType::Wcsph);
+  EXPECT_LT(r.solverCompression, 0.003);
+  EXPECT_LT(r.maxCompression, 0.008);
+  EXPECT_NEAR(r.gradient, 1.0, 0.025);
+  EXPECT_GT(r.surfaceGap, 0.25);
+  EXPECT_LT(r.surfaceGap, 1.0);
+  EXPECT_LT(r.rms, 0.07);
+  EXPECT_LT(r.worst, 0.40);
+  EXPECT_LT(r.slabWorst, 0.025);
+}
+
+// Measured: compression 0.024 % mean (the scene's tolerance is 0.02 %), 2.29 % at most (a corner);
+// gradient 1.007; zero 0.60 s above the top layer; per particle 10.1 % rms, 49 % at worst (the Jacobi
+// solve's checkerboard, PROFILING.md's known limits); slabs within 1.5 %.
+TEST(HydrostaticHeavy, DfsphStillTankHoldsItsPressureOnAverage) {
+  const Hydrostatics r = measureStillTank(SolverType::Dfsph);
+  EXPECT_LT(r.solverCompression, 0.0003);
+  EXPECT_LT(r.maxCompression, 0.03);
+  EXPECT_NEAR(r.gradient, 1.0, 0.015);
+  EXPECT_GT(r.surfaceGap, 0.25);
+  EXPECT_LT(r.surfaceGap, 1.0);
+  EXPECT_LT(r.rms, 0.12);
+  EXPECT_LT(r.worst, 0.60);
+  EXPECT_LT(r.slabWorst, 0.02);
+}
+
+// The same tank at the lowest viscosity: settled for 2 s at the scene's nu, then 3 s with the viscosity
+// switched off. WCSPH stays still (measured: 0.9-1.1 mJ of kinetic energy, its mechanical energy only
+// falling). DFSPH does not, and is not asserted here: from the same state its kinetic energy climbs to
+// 1.1 J within 2 s while the tea's centre of mass rises 2 mm, energy the mirrored wall pressure puts in
+// (PROFILING.md, "Known limits").
+TEST(HydrostaticHeavy, WcsphStillTankStaysStillWithoutViscosity) {
+  auto scene = loadScene(SPH_SCENES_DIR "/hydrostatic_tank.json");
+  ASSERT_TRUE(scene.ok()) << scene.message();
+  ASSERT_EQ(scene.value().effects.size(), 1u);
+  auto w = test::make(scene.value());
+  const uint32_t n = w->particles().size();
+  w->advanceTo(2.0);
+  ASSERT_TRUE(w->setEffectOn(0, false).ok());
+  const double settled = test::energyBudget(*w, 0.0f);
+  for (int frame = 1; frame <= 30; ++frame) {
+    w->advanceTo(2.0 + frame * 0.1);
+    test::expectSane(*w, n, settled);
+    EXPECT_LT(w->stats().kineticEnergy, 3e-3) << "at " << w->time() << " s";
+  }
+}
+
+}  // namespace
+}  // namespace sph
