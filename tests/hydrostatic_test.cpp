@@ -93,33 +93,36 @@ Hydrostatics measureStillTank(SolverType inSolver) {
   return out;
 }
 
+/// The largest values a measurement may reach (the gradient: its largest distance from 1).
+struct Bounds {
+  double meanCompression, maxCompression, gradient, rms, worst, slab;
+};
+
+void expectWithin(const Hydrostatics& inR, const Bounds& inB) {
+  EXPECT_LT(inR.solverCompression, inB.meanCompression);
+  EXPECT_LT(inR.maxCompression, inB.maxCompression);
+  EXPECT_NEAR(inR.gradient, 1.0, inB.gradient);
+  // The pressure reaches zero within a spacing above the top layer's mean height (a rough surface).
+  EXPECT_GT(inR.surfaceGap, 0.25);
+  EXPECT_LT(inR.surfaceGap, 1.0);
+  EXPECT_LT(inR.rms, inB.rms);
+  EXPECT_LT(inR.worst, inB.worst);
+  EXPECT_LT(inR.slabWorst, inB.slab);
+}
+
 // Measured: compression 0.256 % mean, 0.674 % at most; gradient 1.018 (0.26 % of it the compression);
 // zero 0.79 s above the top layer; per particle 6.2 % rms, 33 % at worst; slabs within 1.7 %.
 TEST(HydrostaticHeavy, WcsphStillTankHoldsItsPressure) {
-  const Hydrostatics r = measureStillTank(SolverType::Wcsph);
-  EXPECT_LT(r.solverCompression, 0.003);
-  EXPECT_LT(r.maxCompression, 0.008);
-  EXPECT_NEAR(r.gradient, 1.0, 0.025);
-  EXPECT_GT(r.surfaceGap, 0.25);
-  EXPECT_LT(r.surfaceGap, 1.0);
-  EXPECT_LT(r.rms, 0.07);
-  EXPECT_LT(r.worst, 0.40);
-  EXPECT_LT(r.slabWorst, 0.025);
+  expectWithin(measureStillTank(SolverType::Wcsph), {.meanCompression = 0.003, .maxCompression = 0.008, .gradient = 0.025,
+                                                     .rms = 0.07, .worst = 0.40, .slab = 0.025});
 }
 
 // Measured: compression 0.024 % mean (the scene's tolerance is 0.02 %), 2.29 % at most (a corner);
 // gradient 1.007; zero 0.60 s above the top layer; per particle 10.1 % rms, 49 % at worst (the Jacobi
 // solve's checkerboard, PROFILING.md's known limits); slabs within 1.5 %.
 TEST(HydrostaticHeavy, DfsphStillTankHoldsItsPressureOnAverage) {
-  const Hydrostatics r = measureStillTank(SolverType::Dfsph);
-  EXPECT_LT(r.solverCompression, 0.0003);
-  EXPECT_LT(r.maxCompression, 0.03);
-  EXPECT_NEAR(r.gradient, 1.0, 0.015);
-  EXPECT_GT(r.surfaceGap, 0.25);
-  EXPECT_LT(r.surfaceGap, 1.0);
-  EXPECT_LT(r.rms, 0.12);
-  EXPECT_LT(r.worst, 0.60);
-  EXPECT_LT(r.slabWorst, 0.02);
+  expectWithin(measureStillTank(SolverType::Dfsph), {.meanCompression = 0.0003, .maxCompression = 0.03, .gradient = 0.015,
+                                                     .rms = 0.12, .worst = 0.60, .slab = 0.02});
 }
 
 // The same tank at the lowest viscosity: settled for 2 s at the scene's nu, then 3 s with the viscosity
