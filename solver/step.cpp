@@ -137,9 +137,9 @@ void World::Impl::applyVelocityEffects(float inDt) {
 
 void World::Impl::collidePass(float inDt, StepStatus& ioStatus) {
   const FluidView v = view();
-  // Contacts against the moving bodies where the step leaves them: against the start's pose, the next
-  // step's turn moved the pot's wall into the particles it had just cleared, and the closest came within
-  // 1.0 mm (0.4 s) of it in the pour, where every particle should end the step s / 2 clear.
+  // Contacts meet the moving bodies where the step leaves them, which is where the next step's density
+  // and contacts find them: a particle cleared against the pose the step began with starts the next one
+  // nearer than s / 2 by the body's move (1.0 mm in the pour's tilt, where s / 2 is 1.25 mm).
   const float solidMove = poseBodiesMeasured(m_time + inDt);
   // The density pass of this step wrote every particle's wall clearance (no particle was added since),
   // against the solids' poses before that move.
