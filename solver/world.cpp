@@ -223,6 +223,17 @@ Result<std::unique_ptr<World>> World::create(const SceneDesc& inScene, int inThr
   return std::unique_ptr<World>(new World(std::move(impl)));
 }
 
+namespace {
+/// Whether a point inside a block's box lies in its shape: a cylinder is the ellipse inscribed in the
+/// box's x-y extent, an ellipsoid the one inscribed in the box.
+bool insideShape(const BlockDesc& inB, const Vec3& inP) {
+  if (inB.shape == BlockShape::Box) return true;
+  const Vec3 centre = (inB.min + inB.max) * 0.5f, half = (inB.max - inB.min) * 0.5f;
+  const float u = (inP.x - centre.x) / half.x, v = (inP.y - centre.y) / half.y, w = (inP.z - centre.z) / half.z;
+  return u * u + v * v + (inB.shape == BlockShape::Ellipsoid ? w * w : 0.0f) <= 1.0f;
+}
+}  // namespace
+
 Result<bool> World::Impl::fillBlocks(float inMass, float& outTopZ, float& outLowZ, float& outMaxV) {
   const float s = m_scene.fluid.spacing;
   for (std::size_t blockIndex = 0; blockIndex < m_scene.blocks.size(); ++blockIndex) {
@@ -238,12 +249,8 @@ Result<bool> World::Impl::fillBlocks(float inMass, float& outTopZ, float& outLow
     // ellipsoid those inside the one inscribed in the box; a block
     // clear of walls drops those closer than s/2 to a collider, as an emitter does (a fill that follows
     // a curved vessel: a cylinder wider than the pot's foot, clipped by the pot's wall).
-    const Vec3 centre = (b.min + b.max) * 0.5f, half = (b.max - b.min) * 0.5f;
     const auto keep = [&](const Vec3& inP) {
-      if (b.shape != BlockShape::Box) {
-        const float u = (inP.x - centre.x) / half.x, v = (inP.y - centre.y) / half.y, w = (inP.z - centre.z) / half.z;
-        if (u * u + v * v + (b.shape == BlockShape::Ellipsoid ? w * w : 0.0f) > 1.0f) return false;
-      }
+      if (!insideShape(b, inP)) return false;
       if (b.clearOfWalls)
         for (const Primitive& prim : m_prims)
           if (prim.distanceOnly(inP.x, inP.y, inP.z) < 0.5f * s) return false;
@@ -267,6 +274,19 @@ Result<bool> World::Impl::fillBlocks(float inMass, float& outTopZ, float& outLow
         return Errors{"scene: /blocks/" + std::to_string(blockIndex) + ": " + std::to_string(inside) + " of its " +
                       std::to_string(points.size()) + " particles start inside /colliders/" + std::to_string(k) +
                       "; move or shrink the block, or set \"clear_of_walls\": true"};
+    }
+    // Fluid where an earlier block already put some would start at twice its rest density and be flung
+    // apart (two overlapping blocks under DFSPH: 147 times their energy, 42 m/s, measured): refuse it too.
+    for (std::size_t k = 0; k < blockIndex; ++k) {
+      const BlockDesc& other = m_scene.blocks[k];
+      const auto shared = std::count_if(points.begin(), points.end(), [&](const Vec3& inP) {
+        return inP.x > other.min.x && inP.x < other.max.x && inP.y > other.min.y && inP.y < other.max.y &&
+               inP.z > other.min.z && inP.z < other.max.z && insideShape(other, inP);
+      });
+      if (shared > 0)
+        return Errors{"scene: /blocks/" + std::to_string(blockIndex) + ": " + std::to_string(shared) + " of its " +
+                      std::to_string(points.size()) + " particles start inside /blocks/" + std::to_string(k) +
+                      " (the fluid there would start at twice its rest density); move or shrink one of them"};
     }
     uint32_t first = m_store.append(static_cast<uint32_t>(points.size()));
     const uint32_t blockFirst = first;

@@ -221,6 +221,25 @@ TEST_P(HardCase, FluidInsideASolidIsRefused) {
   EXPECT_TRUE(World::create(with(scene), 1).ok());
 }
 
+// A block that overlaps an earlier one would start at twice the rest density there: refused, with both
+// named; blocks that only touch are accepted.
+TEST_P(HardCase, OverlappingBlocksAreRefused) {
+  SceneDesc scene = test::blockScene({0, 0, 0}, {0.2f, 0.2f, 0.2f}, 0.02f);
+  BlockDesc inner = scene.blocks[0];
+  inner.min = {0.1f, 0.0f, 0.0f};
+  inner.max = {0.3f, 0.2f, 0.2f};
+  scene.blocks.push_back(inner);
+  scene.colliders.push_back(test::openBox({0, 0, 0}, {0.4f, 0.2f, 0.6f}, 0.04f));
+  auto created = World::create(with(scene), 1);
+  ASSERT_FALSE(created.ok());
+  // The second block's lattice columns at x = 11, 13, ..., 19 cm lie inside the first: 5 x 10 x 10.
+  EXPECT_NE(created.message().find("/blocks/1: 500 of its 1000 particles start inside /blocks/0"), std::string::npos)
+      << created.message();
+  scene.blocks[1].min.x = 0.2f;
+  scene.blocks[1].max.x = 0.4f;
+  EXPECT_TRUE(World::create(with(scene), 1).ok());
+}
+
 // An emitter whose disc lies wholly inside a solid would never emit: refused, not run without fluid.
 TEST_P(HardCase, AnEmitterInsideASolidIsRefused) {
   SceneDesc scene = test::blockScene({0.5f, 0.5f, 0.5f}, {0.52f, 0.52f, 0.52f}, 0.02f);
