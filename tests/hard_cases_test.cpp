@@ -117,26 +117,6 @@ TEST_P(HardCase, BothKernelsRunADamBreakWithoutNonFiniteValues) {
 }
 
 
-// The dam break at water's viscosity (10^-6 against the hard cases' 5 10^-3): nothing damps the run-up
-// jet, which climbs the far wall to about 1.5 m from the 0.4 m column (measured 1.61 m with WCSPH, 1.54 m
-// with DFSPH), so the tank is 2 m tall; in a 1.2 m one a drop goes over its top and falls forever. For
-// 3 s every particle stays in the tank and out of its walls, and the mechanical energy never grows.
-TEST_P(HardCase, DamBreakAtWatersViscosityKeepsItsTeaAndGainsNoEnergy) {
-  SceneDesc scene = damBreak(0.02f);
-  scene.colliders[0] = test::openBox({0, 0, 0}, {0.8f, 0.2f, 2.0f}, 0.04f);
-  scene.effects[0].params = {{"nu", 1e-6f}};
-  auto w = make(scene);
-  const uint32_t n = w->particles().size();
-  const double budget = energyBudget(*w, 0.0f);
-  double highest = 0;
-  for (int frame = 1; frame <= 30; ++frame) {
-    w->advanceTo(frame * 0.1);
-    expectSane(*w, n, budget);
-    for (uint32_t i = 0; i < n; ++i) highest = std::max<double>(highest, w->particles().floats(ParticleStore::kPosZ)[i]);
-  }
-  EXPECT_GT(highest, 1.2) << "the run-up should climb far above the column at this viscosity";
-}
-
 TEST_P(HardCase, BothKernelsStartAPoolAtRestDensityAndKeepItStill) {
   for (KernelType kernel : {KernelType::CubicSpline, KernelType::WendlandC2}) {
     // A 12-layer pool filling an open box's floor; support 2 spacings, as the pour uses.
@@ -276,6 +256,33 @@ TEST_P(HardCase, AMinimumStepAboveTheStableOneIsReported) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, HardCase, ::testing::Values(SolverType::Wcsph, SolverType::Dfsph),
+                         [](const auto& inInfo) { return inInfo.param == SolverType::Wcsph ? "Wcsph" : "Dfsph"; });
+
+/// The hard cases that take seconds in Release: run there only (the "slow" label).
+class HardCaseSlow : public HardCase {};
+
+// The dam break at water's viscosity (10^-6 against the hard cases' 5 10^-3): nothing damps the run-up
+// jet, which climbs the far wall to about 1.5 m from the 0.4 m column (measured 1.61 m with WCSPH, 1.54 m
+// with DFSPH), so the tank is 2 m tall; in a 1.2 m one a drop goes over its top and falls forever. For
+// 3 s every particle stays in the tank and out of its walls, and the mechanical energy never grows. Slow:
+// 8 s in Release, four and a half minutes under ASan + UBSan.
+TEST_P(HardCaseSlow, DamBreakAtWatersViscosityKeepsItsTeaAndGainsNoEnergy) {
+  SceneDesc scene = damBreak(0.02f);
+  scene.colliders[0] = test::openBox({0, 0, 0}, {0.8f, 0.2f, 2.0f}, 0.04f);
+  scene.effects[0].params = {{"nu", 1e-6f}};
+  auto w = make(scene);
+  const uint32_t n = w->particles().size();
+  const double budget = energyBudget(*w, 0.0f);
+  double highest = 0;
+  for (int frame = 1; frame <= 30; ++frame) {
+    w->advanceTo(frame * 0.1);
+    expectSane(*w, n, budget);
+    for (uint32_t i = 0; i < n; ++i) highest = std::max<double>(highest, w->particles().floats(ParticleStore::kPosZ)[i]);
+  }
+  EXPECT_GT(highest, 1.2) << "the run-up should climb far above the column at this viscosity";
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, HardCaseSlow, ::testing::Values(SolverType::Wcsph, SolverType::Dfsph),
                          [](const auto& inInfo) { return inInfo.param == SolverType::Wcsph ? "Wcsph" : "Dfsph"; });
 
 }  // namespace

@@ -1,7 +1,7 @@
 // The still tank (scenes/hydrostatic_tank.json: 40 cm of water at 2 cm in a 40 cm box, 8 000 particles)
-// after 3 s under both solvers. The pressure is read against a line fitted through the interior's
-// pressures (deeper than 2 h, farther than h from the floor and the side walls), which needs no guess
-// of where a rough free surface lies:
+// after 3 s under both solvers (slow: 4-10 s each in Release, up to 20 min under ASan + UBSan). The
+// pressure is read against a line fitted through the interior's pressures (deeper than 2 h, farther than
+// h from the floor and the side walls), which needs no guess of where a rough free surface lies:
 //
 //   gradient     the line's slope over rho0 g (hydrostatics: 1, or the compression's share above it)
 //   zero         where the line reaches p = 0, against the top layer's mean height: within a spacing
@@ -112,7 +112,7 @@ void expectWithin(const Hydrostatics& inR, const Bounds& inB) {
 
 // Measured: compression 0.256 % mean, 0.674 % at most; gradient 1.018 (0.26 % of it the compression);
 // zero 0.79 s above the top layer; per particle 6.2 % rms, 33 % at worst; slabs within 1.7 %.
-TEST(HydrostaticHeavy, WcsphStillTankHoldsItsPressure) {
+TEST(HydrostaticSlow, WcsphStillTankHoldsItsPressure) {
   expectWithin(measureStillTank(SolverType::Wcsph), {.meanCompression = 0.003, .maxCompression = 0.008, .gradient = 0.025,
                                                      .rms = 0.07, .worst = 0.40, .slab = 0.025});
 }
@@ -120,7 +120,7 @@ TEST(HydrostaticHeavy, WcsphStillTankHoldsItsPressure) {
 // Measured: compression 0.024 % mean (the scene's tolerance is 0.02 %), 2.29 % at most (a corner);
 // gradient 1.007; zero 0.60 s above the top layer; per particle 10.1 % rms, 49 % at worst (the Jacobi
 // solve's checkerboard, PROFILING.md's known limits); slabs within 1.5 %.
-TEST(HydrostaticHeavy, DfsphStillTankHoldsItsPressureOnAverage) {
+TEST(HydrostaticSlow, DfsphStillTankHoldsItsPressureOnAverage) {
   expectWithin(measureStillTank(SolverType::Dfsph), {.meanCompression = 0.0003, .maxCompression = 0.03, .gradient = 0.015,
                                                      .rms = 0.12, .worst = 0.60, .slab = 0.02});
 }
@@ -130,7 +130,7 @@ TEST(HydrostaticHeavy, DfsphStillTankHoldsItsPressureOnAverage) {
 // falling). DFSPH does not, and is not asserted here: from the same state its kinetic energy climbs to
 // 1.1 J within 2 s while the tea's centre of mass rises 2 mm, energy the mirrored wall pressure puts in
 // (PROFILING.md, "Known limits").
-TEST(HydrostaticHeavy, WcsphStillTankStaysStillWithoutViscosity) {
+TEST(HydrostaticSlow, WcsphStillTankStaysStillWithoutViscosity) {
   auto scene = loadScene(SPH_SCENES_DIR "/hydrostatic_tank.json");
   ASSERT_TRUE(scene.ok()) << scene.message();
   ASSERT_EQ(scene.value().effects.size(), 1u);
