@@ -226,12 +226,9 @@ StepStatus World::Impl::step(float inMaxDt) {
   m_time += s.dt;
   m_lastDt = s.dt;
   ++m_steps;
-  // Last. Emit: emitters, posed for the end of the step, add the fluid that left them during it (the
-  // new particles join the next step's sort).
-  if (!m_emitters.empty()) {
-    poseBodies(m_time);
-    emitPass(s.dt);
-  }
+  // Last. Emit: emitters, on bodies the contacts posed for the end of the step, add the fluid that left
+  // them during it (the new particles join the next step's sort).
+  if (!m_emitters.empty()) emitPass(s.dt);
   timer.lap(m_times.emit);
   ++m_times.steps;
   m_times.total += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
@@ -249,12 +246,13 @@ float World::Impl::poseBodiesMeasured(double inT) {
     Primitive& p = m_prims[k];
     if (p.kind != Primitive::Kind::Mesh || !m_scene.colliders[k].motion.active()) continue;
     // A rigid motion moves no point of the field's box farther than its farthest corner.
-    const Primitive before = p;
+    const Vec3 o = p.origin, rx = p.rx, ry = p.ry, rz = p.rz;
     movePrimitive(p, m_scene.colliders[k], inT);
     const Vec3 lo = p.mesh->lo(), hi = p.mesh->hi();
     for (int c = 0; c < 8; ++c) {
       const Vec3 q{c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z};
-      moved = std::max(moved, length((p.origin + p.toWorld(q)) - (before.origin + before.toWorld(q))));
+      const Vec3 was = o + rx * q.x + ry * q.y + rz * q.z;
+      moved = std::max(moved, length(p.origin + p.toWorld(q) - was));
     }
   }
   return moved;

@@ -5,7 +5,9 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
+#include "colliders/collider.h"
 #include "sph/math.h"
 
 namespace sph {
@@ -20,14 +22,23 @@ struct NearWalls {
   uint8_t solid[kMax] = {};  ///< the solid (its collider's index, below 255) of each piece
   float d[kMax] = {};        ///< its distance, < h (negative: the particle is inside the solid)
   Vec3 n[kMax];              ///< its outward unit normal
-
-  /// Calls inFn(solid, d, n) for each piece; returns false (calling nothing) when the pieces overflowed.
-  template <class Fn>
-  bool forEach(Fn&& inFn) const {
-    if (count == kOverflow) return false;
-    for (int k = 0; k < count; ++k) inFn(static_cast<std::size_t>(solid[k]), d[k], n[k]);
-    return true;
-  }
 };
+
+/// Calls inFn(solid, d, n) for each wall piece within inH of the particle at inX: the kept pieces, or,
+/// where they overflowed, the solids' own (Primitive::walls).
+template <class Fn>
+void forEachNearWall(const NearWalls& inNear, const std::vector<Primitive>& inPrims, Vec3 inX, float inH, Fn&& inFn) {
+  if (inNear.count != NearWalls::kOverflow) {
+    for (int k = 0; k < inNear.count; ++k) inFn(static_cast<std::size_t>(inNear.solid[k]), inNear.d[k], inNear.n[k]);
+    return;
+  }
+  for (std::size_t b = 0; b < inPrims.size(); ++b) {
+    float d[5];
+    Vec3 n[5];
+    const int count = inPrims[b].walls(inX.x, inX.y, inX.z, inH, d, n);
+    for (int k = 0; k < count; ++k)
+      if (d[k] < inH) inFn(b, d[k], n[k]);
+  }
+}
 
 }  // namespace sph

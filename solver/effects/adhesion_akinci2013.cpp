@@ -56,7 +56,7 @@ class AdhesionAkinci2013 final : public Effect {
     const double fluidPull = halfSpacePull(d, 0.0, h, [&](double inR) { return cohesionKernel(inR, h); });
     const float scale = static_cast<float>(inTension.gamma() * inSetup.scene.fluid.restDensity * fluidPull / m_table.at(float(d)));
     for (const ColliderDesc& c : inSetup.scene.colliders) {
-      m_wets += c.adhesion > 0.0f ? 1u : 0u;
+      m_wets = m_wets || c.adhesion > 0.0f;
       m_pull.push_back(scale * c.adhesion);
     }
   }
@@ -66,24 +66,15 @@ class AdhesionAkinci2013 final : public Effect {
 
   void apply(const EffectContext& inCtx) override {
     const FluidView& v = inCtx.view;
-    if (!inCtx.nearWalls || v.n == 0 || m_wets == 0) return;
+    if (!inCtx.nearWalls || v.n == 0 || !m_wets) return;
     const float h = inCtx.h;
     inCtx.pool.parallelFor(v.n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
       for (uint32_t i = inBegin; i < inEnd; ++i) {
         // The density pass kept the wall pieces within h of each particle: most particles have none.
         Vec3 a{0, 0, 0};
-        const auto pull = [&](std::size_t inSolid, float inD, Vec3 inN) {
+        forEachNearWall(inCtx.nearWalls[i], inCtx.prims, {v.x[i], v.y[i], v.z[i]}, h, [&](std::size_t inSolid, float inD, Vec3 inN) {
           if (inSolid < m_pull.size() && m_pull[inSolid] > 0.0f) a = a - inN * (m_pull[inSolid] * m_table.at(std::max(inD, 0.0f)));
-        };
-        if (!inCtx.nearWalls[i].forEach(pull)) {
-          for (std::size_t b = 0; b < inCtx.prims.size() && b < m_pull.size(); ++b) {
-            float d[5];
-            Vec3 n[5];
-            const int count = inCtx.prims[b].walls(v.x[i], v.y[i], v.z[i], h, d, n);
-            for (int k = 0; k < count; ++k)
-              if (d[k] < h) pull(b, d[k], n[k]);
-          }
-        }
+        });
         v.ax[i] += a.x;
         v.ay[i] += a.y;
         v.az[i] += a.z;
@@ -94,7 +85,7 @@ class AdhesionAkinci2013 final : public Effect {
  private:
   DistanceTable m_table;  ///< adhesionPull
   std::vector<float> m_pull;  ///< per collider: beta gamma rho0 [m / s^2 per unit G]
-  uint32_t m_wets = 0;        ///< how many colliders pull
+  bool m_wets = false;        ///< some collider pulls
 };
 
 }  // namespace

@@ -61,7 +61,7 @@ class ViscosityMuller2003 final : public Effect {
   }
 
  private:
-  /// nu L(d) (v_wall - v_i) for each wall piece within h, over the solids the density pass marked.
+  /// nu L(d) (v_wall - v_i) for each wall piece within h, as the density pass kept them.
   void applyWalls(const EffectContext& inCtx) const {
     const FluidView& v = inCtx.view;
     if (!inCtx.nearWalls || v.n == 0) return;
@@ -72,18 +72,9 @@ class ViscosityMuller2003 final : public Effect {
         if (near.count == 0) continue;
         const Vec3 x{v.x[i], v.y[i], v.z[i]}, vi{v.vx[i], v.vy[i], v.vz[i]};
         Vec3 a{0, 0, 0};
-        const auto drag = [&](std::size_t inSolid, float inD, Vec3) {
+        forEachNearWall(near, inCtx.prims, x, h, [&](std::size_t inSolid, float inD, Vec3) {
           a = a + (inCtx.prims[inSolid].velocityAt(x) - vi) * m_wallLaplacian.at(std::max(inD, 0.0f));
-        };
-        if (!near.forEach(drag)) {
-          for (std::size_t b = 0; b < inCtx.prims.size(); ++b) {
-            float d[5];
-            Vec3 n[5];
-            const int count = inCtx.prims[b].walls(x.x, x.y, x.z, h, d, n);
-            for (int k = 0; k < count; ++k)
-              if (d[k] < h) drag(b, d[k], n[k]);
-          }
-        }
+        });
         v.ax[i] += nu * a.x;
         v.ay[i] += nu * a.y;
         v.az[i] += nu * a.z;
