@@ -29,7 +29,8 @@
 //   8. velocity effects
 //   9. density solve     rho* -> rho0 for the step about to be taken; its warm-start pass also applies
 //                        the divergence correction deferred at 4. A step that lands on the time asked for
-//                        leaves the pressure column as its kernel average (DfsphSolver::averagePressure)
+//                        leaves the pressure column as its average over the steps since the last such
+//                        step and over the neighbours (DfsphSolver::averagePressure)
 //  10. integrate         x += dt v*
 //  11. collide
 //  12. emit
@@ -212,7 +213,7 @@ float World::Impl::wcsphTimeStep(float inMaxDt, float inStable, StepStatus& ioSt
   return dt;
 }
 
-StepStatus World::Impl::step(float inMaxDt) {
+StepStatus World::Impl::step(float inMaxDt, bool inEndsCall) {
   StageTimer timer;
   const Clock::time_point start = Clock::now();
   // 1. Pose bodies: moving colliders take their pose for the start of the step.
@@ -222,7 +223,7 @@ StepStatus World::Impl::step(float inMaxDt) {
   {
     // Small steps: the workers wait for the step's loops instead of sleeping between them.
     const TaskPool::Hold team(m_pool, m_store.size() < TaskPool::kHoldBelow);
-    s = m_dfsph ? stepDfsph(inMaxDt, timer) : stepWcsph(inMaxDt, timer);
+    s = m_dfsph ? stepDfsph(inMaxDt, inEndsCall, timer) : stepWcsph(inMaxDt, timer);
   }
   m_time += s.dt;
   m_lastDt = s.dt;
@@ -306,7 +307,7 @@ StepStatus World::Impl::stepWcsph(float inMaxDt, StageTimer& ioTimer) {
   return status;
 }
 
-StepStatus World::Impl::stepDfsph(float inMaxDt, StageTimer& ioTimer) {
+StepStatus World::Impl::stepDfsph(float inMaxDt, bool inEndsCall, StageTimer& ioTimer) {
   StepStatus status;
   StageTimes& t = m_times;
   const SolverDesc& s = m_scene.solver;
@@ -352,9 +353,9 @@ StepStatus World::Impl::stepDfsph(float inMaxDt, StageTimer& ioTimer) {
   m_densityIterations += status.densityIterations;
   status.densityError = r.error;
   if (r.measured && r.error > s.densityTolerance) status.flags |= kSolverNotConverged;
-  // A step that takes all it was asked for (the one that ends an advanceTo call, or the first half of its
-  // last stretch) leaves the pressure column as its kernel average, for readers.
-  if (dt >= inMaxDt) m_dfsph->averagePressure(ctx);
+  // The step that ends a call leaves the pressure column averaged over the call's steps and over the
+  // neighbours, for readers.
+  if (dt >= inMaxDt && inEndsCall) m_dfsph->averagePressure(ctx, m_store);
   ioTimer.lap(t.densitySolve);
   // 10-11. Move and collide.
   integratePosition(m_pool, v, dt);
@@ -375,8 +376,9 @@ StepStatus World::Impl::advanceTo(double inTime, const std::atomic<bool>* inStop
     // it again, and again (0.7, 0.35, 0.18, 0.09 ms to end a frame, measured in the pour).
     constexpr double kLandingSlack = 1e-3;
     double request = inTime - m_time;
-    if (m_lastDt > 0.0f && request > m_lastDt * (1.0 + kLandingSlack) && request < 2.0 * m_lastDt) request *= 0.5;
-    const StepStatus s = step(static_cast<float>(request));
+    const bool halve = m_lastDt > 0.0f && request > m_lastDt * (1.0 + kLandingSlack) && request < 2.0 * m_lastDt;
+    if (halve) request *= 0.5;
+    const StepStatus s = step(static_cast<float>(request), !halve);
     all.flags |= s.flags;
     all.projected += s.projected;
     all.nonFinite += s.nonFinite;

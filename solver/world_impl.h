@@ -24,7 +24,9 @@ class World::Impl {
  public:
   Impl(const SceneDesc& inScene, int inThreads);
 
-  StepStatus step(float inMaxDt);
+  /// One step of at most inMaxDt; inEndsCall: taking all of inMaxDt ends the caller's request (advanceTo's
+  /// halved stretch does not), so DFSPH writes out its averaged pressure.
+  StepStatus step(float inMaxDt, bool inEndsCall = true);
   StepStatus advanceTo(double inTime, const std::atomic<bool>* inStop);
   FrameStats stats() const;
   uint64_t stateHash() const;
@@ -66,7 +68,7 @@ class World::Impl {
 
  private:
   StepStatus stepWcsph(float inMaxDt, StageTimer& ioTimer);
-  StepStatus stepDfsph(float inMaxDt, StageTimer& ioTimer);
+  StepStatus stepDfsph(float inMaxDt, bool inEndsCall, StageTimer& ioTimer);
   FluidView view() { return makeFluidView(m_store, m_pOverRho2, m_vol, m_wgx, m_wgy, m_wgz); }
   void sortByCell();
   void computeDensityPass();

@@ -11,7 +11,8 @@
 // plus the solver's own compression, mean and largest. The bounds are PROFILING.md's figures for this tank
 // ("Hydrostatics") with a margin: they hold what the solvers do today. WCSPH's pressure is the Tait
 // equation's reading of a density that varies by parts in ten thousand from particle to particle; DFSPH's
-// is the Jacobi solve's sum of increments, right on average and far from it per particle.
+// is the Jacobi solves' sum of increments, averaged over the frame's steps and the neighbours
+// (DfsphSolver::averagePressure).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -38,9 +39,6 @@ Hydrostatics measureStillTank(SolverType inSolver) {
   auto scene = loadScene(SPH_SCENES_DIR "/hydrostatic_tank.json");
   EXPECT_TRUE(scene.ok()) << scene.message();
   scene.value().solver.type = inSolver;
-  // DFSPH starts each step's solve from a quarter of the last pressure: from the default half, the
-  // pressure the solve leaves swings around the line from step to step (FORMAT.md, warm_start_share).
-  scene.value().solver.warmStartShare = 0.25f;
   auto w = test::make(scene.value());
   const uint32_t n = w->particles().size();
   const double budget = test::energyBudget(*w, 0.0f);
@@ -120,13 +118,14 @@ TEST(HydrostaticSlow, WcsphStillTankHoldsItsPressure) {
                                                      .rms = 0.07, .worst = 0.40, .slab = 0.025});
 }
 
-// Measured: compression 0.017 % mean (the tolerance is 0.02 %), 0.38 % at most; gradient 1.000; zero
-// 0.79 s above the top layer; per particle 1.9 % rms, 7.5 % at worst; slabs within 0.7 %. The pressure
-// read is the kernel average the solver writes out; the solve's own is 8.7 % rms and 36 % at worst off the
-// line (its checkerboard), its slabs within 1.7 %.
+// Measured at the default warm start (half the last pressure): compression 0.013 % mean (the tolerance is
+// 0.02 %), 0.17 % at most; gradient 0.999; zero 0.78 s above the top layer; per particle 1.5 % rms, 6.5 %
+// at worst; slabs within 0.5 %. The pressure read is what the solver writes out: the solves' pressure
+// averaged over the frame's steps (their impulses), then over the neighbours. One step's own swings from
+// 0.6 to 2 times the line's slope between steps and is 5.7 % rms and 35 % at worst off it.
 TEST(HydrostaticSlow, DfsphStillTankHoldsItsPressure) {
-  expectWithin(measureStillTank(SolverType::Dfsph), {.meanCompression = 0.0003, .maxCompression = 0.006, .gradient = 0.015,
-                                                     .rms = 0.05, .worst = 0.12, .slab = 0.02});
+  expectWithin(measureStillTank(SolverType::Dfsph), {.meanCompression = 0.0003, .maxCompression = 0.004, .gradient = 0.01,
+                                                     .rms = 0.03, .worst = 0.10, .slab = 0.02});
 }
 
 // The same tank at the lowest viscosity: settled for 2 s at the scene's nu, then 3 s with the viscosity

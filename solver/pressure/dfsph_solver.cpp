@@ -35,6 +35,9 @@ DfsphSolver::DfsphSolver(ParticleStore& ioStore, const SolverDesc& inDesc, float
   m_delta = ioStore.addColumn("dfsph_delta", ColumnKind::Float, Persistence::Scratch);
   m_fluidDrho = ioStore.addColumn("dfsph_fluid_drho", ColumnKind::Float, Persistence::Scratch);
   m_kappa = ioStore.addColumn("dfsph_kappa", ColumnKind::Float, Persistence::Persistent);
+  // What averagePressure averages over time: per particle, since one emitted mid-way has fewer steps.
+  m_pressureSum = ioStore.addColumn("dfsph_pressure_sum", ColumnKind::Float, Persistence::Persistent);
+  m_pressureTime = ioStore.addColumn("dfsph_pressure_time", ColumnKind::Float, Persistence::Persistent);
   // The divergence solve's P is kept (and moved by every sort) only for its own warm start.
   if (inDesc.divergenceWarmStart) m_kappaV = ioStore.addColumn("dfsph_kappa_v", ColumnKind::Float, Persistence::Persistent);
 }
@@ -145,14 +148,25 @@ void addIncrement(const TaskPool& inPool, const float* inDelta, float* ioP, uint
   });
 }
 
-/// Keeps P for the next step's warm start; inOutput also writes the pressure p = P rho^2 and P = p / rho^2.
-void storePressure(const TaskPool& inPool, const float* inP, float* outStored, const FluidView& ioV, bool inOutput) {
+/// Where storePressure adds the step's pressure for the output's time average (null: not added).
+struct PressureSums {
+  float* dtP = nullptr;  ///< += dt p
+  float* dt = nullptr;   ///< += dt
+  float step = 0.0f;
+};
+
+/// Keeps P for the next step's warm start; with inSums also writes the pressure p = P rho^2 and P = p /
+/// rho^2, and adds dt p and dt to the sums.
+void storePressure(const TaskPool& inPool, const float* inP, float* outStored, const FluidView& ioV,
+                   const PressureSums& inSums) {
   inPool.parallelFor(ioV.n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
     for (uint32_t i = inBegin; i < inEnd; ++i) {
       outStored[i] = inP[i];
-      if (inOutput) {
+      if (inSums.dtP) {
         ioV.p[i] = inP[i] * ioV.rho[i] * ioV.rho[i];
         ioV.pOverRho2[i] = inP[i];
+        inSums.dtP[i] += inSums.step * ioV.p[i];
+        inSums.dt[i] += inSums.step;
       }
     }
   });
@@ -254,12 +268,11 @@ DivergenceOutcome DfsphSolver::divergence(const DfsphContext& inCtx, ParticleSto
   DivergenceOutcome out;
   out.recordsCurrent = copyRecords(inCtx);
   const Passes<K> passes(inCtx, inKernel, m_pairs, out.recordsCurrent ? m_vxyz.data() : nullptr);
-  // Without its own warm start the solve keeps no P at all: only its increments move v.
+  // The solve's P: its own warm start's, when on, plus the increments.
   const bool warm = m_desc.divergenceWarmStart;
-  float* pressure = nullptr;
+  m_pressure.assign(v.n, 0.0f);
+  float* pressure = m_pressure.data();
   if (warm) {
-    m_pressure.assign(v.n, 0.0f);
-    pressure = m_pressure.data();
     const float* stored = ioStore.floats(m_kappaV);
     const float scale = warmScale(m_lastDivergenceDt, inDt, 1);
     // Particles that the current velocities compress start from half their last P, the rest from zero.
@@ -274,7 +287,13 @@ DivergenceOutcome DfsphSolver::divergence(const DfsphContext& inCtx, ParticleSto
   out.report = jacobi<true>(passes, ioStore, inDt, pressure, inDeferLast);
   out.fluidShareCurrent = true;
   if (inDeferLast && !out.report.measured) out.deferredDt = inDt;
-  if (warm) storePressure(inCtx.pool, pressure, ioStore.floats(m_kappaV), v, false);
+  if (warm) storePressure(inCtx.pool, pressure, ioStore.floats(m_kappaV), v, PressureSums{});
+  // Its impulse, dt p, joins the density solve's in the output's time average: in a still tank the two
+  // together hold the fluid up.
+  float* sum = ioStore.floats(m_pressureSum);
+  inCtx.pool.parallelFor(v.n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    for (uint32_t i = inBegin; i < inEnd; ++i) sum[i] += inDt * pressure[i] * v.rho[i] * v.rho[i];
+  });
   return out;
 }
 
@@ -298,7 +317,8 @@ SolveReport DfsphSolver::density(const DfsphContext& inCtx, ParticleStore& ioSto
     // restriction to compressed particles, let pressure that is no longer needed decay; the iterations
     // only add pressure, so without them it would only ever grow. What the share leaves in the pressure
     // the solve does not see in the density: at a half, a still tank's pressure swings by tens of percent
-    // from step to step around the hydrostatic line, at a quarter it stays on it (PROFILING.md). The same velocity pass applies the divergence solve's
+    // from step to step around the hydrostatic line (its mean over the steps, which averagePressure
+    // writes out, is on it), at a quarter each step's stays on it (PROFILING.md). The same velocity pass applies the divergence solve's
     // deferred increment: the pass is linear in P and does not read v, so v -= dt_v [P_v terms] + dt [P
     // terms] is one pass with P_v dt_v / dt added to P.
     const float deferredScale = inDiv.deferredDt / inDt, share = m_desc.warmStartShare;
@@ -321,15 +341,23 @@ SolveReport DfsphSolver::density(const DfsphContext& inCtx, ParticleStore& ioSto
     passes.pressureVelocity(delta, inDt);
   }
   const SolveReport report = jacobi<false>(passes, ioStore, inDt, pressure, false);
-  storePressure(inCtx.pool, pressure, stored, v, true);
+  storePressure(inCtx.pool, pressure, stored, v,
+                PressureSums{ioStore.floats(m_pressureSum), ioStore.floats(m_pressureTime), inDt});
   return report;
 }
 
-void DfsphSolver::averagePressure(const DfsphContext& inCtx) {
+void DfsphSolver::averagePressure(const DfsphContext& inCtx, ParticleStore& ioStore) {
   const FluidView& v = inCtx.view;
+  float* sum = ioStore.floats(m_pressureSum);
+  float* time = ioStore.floats(m_pressureTime);
   // Padded like a column: the cell walk loads whole batches past the last particle.
   m_rawPressure.resize(std::size_t(v.n) + simd::kWidthW);
-  std::copy(v.p, v.p + v.n, m_rawPressure.begin());
+  inCtx.pool.parallelFor(v.n, kStreamBlock, [&](uint32_t, uint32_t inBegin, uint32_t inEnd, uint32_t) {
+    for (uint32_t i = inBegin; i < inEnd; ++i) {
+      m_rawPressure[i] = time[i] > 0.0f ? sum[i] / time[i] : v.p[i];
+      sum[i] = time[i] = 0.0f;
+    }
+  });
   std::fill(m_rawPressure.begin() + v.n, m_rawPressure.end(), 0.0f);
   withKernel(inCtx.kernel, inCtx.grid.radius(), [&](const auto& inK) {
     shepardAverage<simd::FloatW>(inCtx.pool, inCtx.grid, inK, v, m_rawPressure.data(), v.p);

@@ -74,11 +74,14 @@ class DfsphSolver {
   /// Corrects the predicted velocities so that the density after a step of inDt is rho0, applying first
   /// what the divergence solve of this step deferred; writes the pressure column (p = P rho^2) for output.
   SolveReport solveDensity(const DfsphContext& inCtx, ParticleStore& ioStore, float inDt, const DivergenceOutcome& inDiv);
-  /// Replaces the pressure column by its kernel average over each particle's neighbours (shepardAverage),
-  /// for a reader: the solve's own pressure carries a particle-to-particle checkerboard that moves the
-  /// density by less than its tolerance (PROFILING.md, "Hydrostatics"). Positions must be those of the
-  /// last density pass (the grid's); the solve keeps its own pressure for the next warm start.
-  void averagePressure(const DfsphContext& inCtx);
+  /// Replaces the pressure column by its average over the steps since the last call, weighted by their
+  /// lengths, then over each particle's neighbours (shepardAverage), for a reader. The solve's own
+  /// pressure moves the density by less than its tolerance when it is off: it swings from step to step
+  /// (the warm start's share) and carries a particle-to-particle checkerboard (PROFILING.md,
+  /// "Hydrostatics"); the mean over the steps is the one whose force held the fluid over them. Positions
+  /// must be those of the last density pass (the grid's); the solve keeps its own pressure for the next
+  /// warm start.
+  void averagePressure(const DfsphContext& inCtx, ParticleStore& ioStore);
   /// Makes the density pass also store each pair's distance (for neighbour sums with radial weights).
   void listDistances(bool inOn) { m_pairs.distances = inOn; }
   /// The pair list with the (v, V) records of the last solve; valid while those velocities stand and no
@@ -114,6 +117,7 @@ class DfsphSolver {
   ColumnId m_alpha, m_neighbours, m_delta;   // scratch: factor, count, this iteration's pressure increment
   ColumnId m_fluidDrho;                      // scratch: the fluid's share of D rho / Dt after the divergence solve
   ColumnId m_kappa, m_kappaV;                // persistent: last P of the density and divergence solves
+  ColumnId m_pressureSum, m_pressureTime;    // persistent: sum of dt p and of dt since the last average
   float m_lastDensityDt = 0.0f, m_lastDivergenceDt = 0.0f;  // the steps they were solved for
   std::vector<float> m_pressure;             // this solve's P, reused across steps
   std::vector<float> m_index;                // float(4 i), the pair list's offset column (PairBlock::j)
