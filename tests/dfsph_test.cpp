@@ -2,7 +2,9 @@
 // The hard cases it shares with WCSPH are in hard_cases_test.cpp.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "physics_checks.h"
@@ -55,6 +57,50 @@ TEST(Dfsph, StillTankStaysWithinPointOnePercentAtFourTimesTheWcsphStep) {
   }
   EXPECT_LE(worstLate, 0.001f) << "mean compression after settling";
   EXPECT_GT(w->stats().meanDensityError, 0.0f) << "a tank under gravity must be somewhat compressed";
+}
+
+/// The fitted slope -dp/dz over rho0 g of the pressure column inside the tank (deeper than 2 h, farther
+/// than h from the floor and the side walls), by least squares.
+double hydrostaticSlope(const World& inW, float inSide) {
+  const ParticleStore& p = inW.particles();
+  const float *x = p.floats(ParticleStore::kPosX), *y = p.floats(ParticleStore::kPosY), *z = p.floats(ParticleStore::kPosZ);
+  const float* pr = p.floats(ParticleStore::kPressure);
+  const double h = inW.supportRadius();
+  double top = 0;
+  for (uint32_t i = 0; i < p.size(); ++i) top = std::max<double>(top, z[i]);
+  double m = 0, sz = 0, sp = 0, szz = 0, szp = 0;
+  for (uint32_t i = 0; i < p.size(); ++i) {
+    if (!(z[i] < top - 2 * h && z[i] > h && x[i] > h && x[i] < inSide - h && y[i] > h && y[i] < inSide - h)) continue;
+    m += 1, sz += z[i], sp += pr[i], szz += double(z[i]) * z[i], szp += double(z[i]) * pr[i];
+  }
+  return -(m * szp - sz * sp) / (m * szz - sz * sz) / (inW.scene().fluid.restDensity * 9.81);
+}
+
+TEST(Dfsph, WrittenOutPressureFollowsTheHydrostaticLineAtTheDefaultWarmStart) {
+  // At the default warm start share (a half) one step's pressure swings about the hydrostatic line (its
+  // slope from 0.6 to 2 times rho0 g in the 40 cm tank); what advanceTo writes out is its mean over the
+  // call's steps, weighted by their impulses (both solves), and that is on the line (measured here:
+  // 0.99-1.01 over the frames).
+  SceneDesc scene = tank(SolverType::Dfsph);
+  scene.solver.maxTimeStep = 2e-3f;
+  ASSERT_EQ(scene.solver.warmStartShare, 0.5f);
+  auto w = make(scene);
+  w->advanceTo(1.0);
+  double worst = 0;
+  for (int frame = 1; frame <= 5; ++frame) {
+    w->advanceTo(1.0 + 0.1 * frame);
+    const double slope = hydrostaticSlope(*w, 0.3f);
+    worst = std::max(worst, std::abs(slope - 1.0));
+    EXPECT_NEAR(slope, 1.0, 0.03) << "frame " << frame;
+  }
+  // One step alone (its own call) writes out its own pressure, which is off the line.
+  double single = 0;
+  for (int k = 0; k < 10; ++k) {
+    w->step(1.0f);
+    single = std::max(single, std::abs(hydrostaticSlope(*w, 0.3f) - 1.0));
+  }
+  EXPECT_GT(single, 3 * worst) << "a single step's pressure should swing about the line";
+  std::printf("slope off rho0 g: %.4f at most over frames, %.4f over single steps\n", worst, single);
 }
 
 TEST(Dfsph, DivergenceErrorStaysBoundedDuringADamBreak) {
