@@ -59,21 +59,9 @@ TEST(Dfsph, StillTankStaysWithinPointOnePercentAtFourTimesTheWcsphStep) {
   EXPECT_GT(w->stats().meanDensityError, 0.0f) << "a tank under gravity must be somewhat compressed";
 }
 
-/// The fitted slope -dp/dz over rho0 g of the pressure column inside the tank (deeper than 2 h, farther
-/// than h from the floor and the side walls), by least squares.
+/// The fitted slope -dp/dz over rho0 g of the pressure column inside the tank.
 double hydrostaticSlope(const World& inW, float inSide) {
-  const ParticleStore& p = inW.particles();
-  const float *x = p.floats(ParticleStore::kPosX), *y = p.floats(ParticleStore::kPosY), *z = p.floats(ParticleStore::kPosZ);
-  const float* pr = p.floats(ParticleStore::kPressure);
-  const double h = inW.supportRadius();
-  double top = 0;
-  for (uint32_t i = 0; i < p.size(); ++i) top = std::max<double>(top, z[i]);
-  double m = 0, sz = 0, sp = 0, szz = 0, szp = 0;
-  for (uint32_t i = 0; i < p.size(); ++i) {
-    if (!(z[i] < top - 2 * h && z[i] > h && x[i] > h && x[i] < inSide - h && y[i] > h && y[i] < inSide - h)) continue;
-    m += 1, sz += z[i], sp += pr[i], szz += double(z[i]) * z[i], szp += double(z[i]) * pr[i];
-  }
-  return -(m * szp - sz * sp) / (m * szz - sz * sz) / (inW.scene().fluid.restDensity * 9.81);
+  return test::fitPressureLine(inW, test::tankInterior(inW, inSide)).c1 / (inW.scene().fluid.restDensity * 9.81);
 }
 
 TEST(Dfsph, WrittenOutPressureFollowsTheHydrostaticLineAtTheDefaultWarmStart) {

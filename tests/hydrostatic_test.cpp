@@ -47,9 +47,9 @@ Hydrostatics measureStillTank(SolverType inSolver) {
     test::expectSane(*w, n, budget, inSolver == SolverType::Dfsph ? 0.01 : 1e-5);
   }
   const ParticleStore& p = w->particles();
-  const float *x = p.floats(ParticleStore::kPosX), *y = p.floats(ParticleStore::kPosY), *z = p.floats(ParticleStore::kPosZ);
+  const float* z = p.floats(ParticleStore::kPosZ);
   const float *pr = p.floats(ParticleStore::kPressure), *rho = p.floats(ParticleStore::kDensity);
-  const double s = scene.value().fluid.spacing, h = w->supportRadius(), rho0 = scene.value().fluid.restDensity;
+  const double s = scene.value().fluid.spacing, rho0 = scene.value().fluid.restDensity;
   const double g = 9.81, side = 0.4;  // the box's inner width
   Hydrostatics out;
   out.kinetic = w->stats().kineticEnergy;
@@ -65,14 +65,9 @@ Hydrostatics measureStillTank(SolverType inSolver) {
   int inLayer = 0;
   for (uint32_t i = 0; i < n; ++i)
     if (z[i] > top - 0.5 * s) layer += z[i], ++inLayer;
-  // The interior: deeper than 2 h below the top, farther than h from the floor and the side walls.
-  std::vector<uint32_t> inner;
-  for (uint32_t i = 0; i < n; ++i)
-    if (z[i] < top - 2 * h && z[i] > h && x[i] > h && x[i] < side - h && y[i] > h && y[i] < side - h) inner.push_back(i);
-  // p = c0 - c1 z by least squares.
-  double sz = 0, sp = 0, szz = 0, szp = 0;
-  for (uint32_t i : inner) sz += z[i], sp += pr[i], szz += double(z[i]) * z[i], szp += double(z[i]) * pr[i];
-  const double m = double(inner.size()), c1 = -(m * szp - sz * sp) / (m * szz - sz * sz), c0 = (sp + c1 * sz) / m;
+  const std::vector<uint32_t> inner = test::tankInterior(*w, side);
+  const auto [c0, c1] = test::fitPressureLine(*w, inner);
+  const double m = double(inner.size());
   out.gradient = c1 / (rho0 * g);
   out.surfaceGap = (c0 / c1 - layer / inLayer) / s;
   double se = 0;

@@ -5,8 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "colliders/collider.h"
 #include "core/parallel.h"
@@ -89,5 +91,32 @@ inline SceneDesc damBreak(float inSpacing) {
   return s;
 }
 
+
+/// A still tank's interior (a square box of inner width inSide from the origin): the particles deeper
+/// than 2 h below the top, farther than h from the floor and the side walls.
+inline std::vector<uint32_t> tankInterior(const World& inW, double inSide) {
+  const ParticleStore& p = inW.particles();
+  const float *x = p.floats(ParticleStore::kPosX), *y = p.floats(ParticleStore::kPosY), *z = p.floats(ParticleStore::kPosZ);
+  const double h = inW.supportRadius();
+  double top = 0;
+  for (uint32_t i = 0; i < p.size(); ++i) top = std::max<double>(top, z[i]);
+  std::vector<uint32_t> inner;
+  for (uint32_t i = 0; i < p.size(); ++i)
+    if (z[i] < top - 2 * h && z[i] > h && x[i] > h && x[i] < inSide - h && y[i] > h && y[i] < inSide - h) inner.push_back(i);
+  return inner;
+}
+
+/// The line p = c0 - c1 z through the pressure column at inParticles, by least squares.
+struct PressureLine {
+  double c0 = 0, c1 = 0;
+};
+inline PressureLine fitPressureLine(const World& inW, const std::vector<uint32_t>& inParticles) {
+  const ParticleStore& p = inW.particles();
+  const float *z = p.floats(ParticleStore::kPosZ), *pr = p.floats(ParticleStore::kPressure);
+  double sz = 0, sp = 0, szz = 0, szp = 0;
+  for (uint32_t i : inParticles) sz += z[i], sp += pr[i], szz += double(z[i]) * z[i], szp += double(z[i]) * pr[i];
+  const double m = double(inParticles.size()), c1 = -(m * szp - sz * sp) / (m * szz - sz * sz);
+  return {(sp + c1 * sz) / m, c1};
+}
 
 }  // namespace sph::test
